@@ -43,12 +43,40 @@ def generator_hash() -> str:
 
 
 def cache_path(model_hash: str, cse: bool) -> Path:
-    """File holding the generated code of a model hash (and of this version of the generator)."""
+    """File holding the generated code of a model hash (and of this version of the generator).
+
+    Examples
+    --------
+    >>> import os
+    >>> from unittest import mock
+    >>> with mock.patch.dict(os.environ, {"ROVERMOB_CACHE": os.path.join("some", "cache")}):  # restored after
+    ...     path, path_cse = cache_path("ab" * 32, cse=False), cache_path("ab" * 32, cse=True)
+    >>> path.parent == Path("some", "cache"), path.name.startswith("mbs-" + "ab" * 12 + "-"), path.suffix
+    (True, True, '.json')
+    >>> path.name.endswith("-nocse.json"), path_cse.name.endswith("-cse.json")
+    (True, True)
+    """
     return cache_dir() / f"mbs-{model_hash[:24]}-{generator_hash()}-{'cse' if cse else 'nocse'}.json"
 
 
 def load(model_hash: str, cse: bool) -> GeneratedCode | None:
-    """The cached code, or None when absent, unreadable or stale."""
+    """The cached code, or None when absent, unreadable or stale.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from unittest import mock
+    >>> from mbs.examples import pendulum_system
+    >>> code = pendulum_system().code
+    >>> with tempfile.TemporaryDirectory() as tmp, mock.patch.dict(os.environ, {"ROVERMOB_CACHE": tmp}):
+    ...     absent = load(code.model_hash, code.cse)
+    ...     _ = store(code)
+    ...     loaded = load(code.model_hash, code.cse)
+    ...     _ = cache_path(code.model_hash, code.cse).write_text("{not json")
+    ...     corrupt = load(code.model_hash, code.cse)
+    >>> absent is None, loaded == code, corrupt is None
+    (True, True, True)
+    """
     path = cache_path(model_hash, cse)
     try:
         code = GeneratedCode.from_json(path.read_text())
@@ -60,7 +88,24 @@ def load(model_hash: str, cse: bool) -> GeneratedCode | None:
 
 
 def store(code: GeneratedCode) -> Path | None:
-    """Write ``code`` atomically; returns the path, or None if the cache directory is not writable."""
+    """Write ``code`` atomically; returns the path, or None if the cache directory is not writable.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from unittest import mock
+    >>> from mbs.examples import pendulum_system
+    >>> code = pendulum_system().code
+    >>> with tempfile.TemporaryDirectory() as tmp, mock.patch.dict(os.environ, {"ROVERMOB_CACHE": tmp + "/new"}):
+    ...     path = store(code)  # the directory is created on first store
+    ...     files = [p.name for p in path.parent.iterdir()]
+    ...     same = GeneratedCode.from_json(path.read_text()) == code
+    >>> files == [path.name], same
+    (True, True)
+    >>> with tempfile.NamedTemporaryFile() as fh, mock.patch.dict(os.environ, {"ROVERMOB_CACHE": fh.name}):
+    ...     print(store(code))  # a file, not a directory: not writable
+    None
+    """
     path = cache_path(code.model_hash, code.cse)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
