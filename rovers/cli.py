@@ -30,7 +30,18 @@ SUBCOMMANDS: dict[str, str] = {
 
 
 class UsageError(ValueError):
-    """Bad command-line input; printed as ``rovermob: error: ...`` with exit code 2."""
+    """Bad command-line input; printed as ``rovermob <command>: error: ...`` with exit code 2.
+
+    A subclass of ValueError, so a subcommand may raise either: :func:`main` treats both alike.
+
+    Examples
+    --------
+    >>> try:
+    ...     raise UsageError("--workers must be >= 1, got 0")
+    ... except ValueError as exc:
+    ...     print(f"rovermob sweep: error: {exc}")
+    rovermob sweep: error: --workers must be >= 1, got 0
+    """
 
 
 def _load(module_name: str):
@@ -43,7 +54,30 @@ def _load(module_name: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The full argument parser, one subparser per entry of :data:`SUBCOMMANDS`."""
+    """The full argument parser, one subparser per entry of :data:`SUBCOMMANDS`.
+
+    Examples
+    --------
+    Each parsed command carries the module that runs it:
+
+    >>> parser = build_parser()
+    >>> args = parser.parse_args(["sweep", "slope", "--out", "out_dir", "--angles", "0:10:5"])
+    >>> args._name, args._module.__name__, args.angles, args.rover
+    ('sweep', 'rovers.sweep_cli', '0:10:5', 'mer')
+
+    An unknown option is rejected by argparse with exit code 2 (message on stderr):
+
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     try:
+    ...         parser.parse_args(["sweep", "slope", "--out", "out_dir", "--bogus"])
+    ...     except SystemExit as exc:
+    ...         print("exit code", exc.code)
+    exit code 2
+    >>> "unrecognized arguments: --bogus" in err.getvalue()
+    True
+    """
     parser = argparse.ArgumentParser(
         prog="rovermob",
         description="Planetary rover mobility on soft soil: terramechanics, multibody dynamics, validation.",

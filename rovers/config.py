@@ -53,7 +53,17 @@ def parse_gravity(text) -> float:
 
 
 def check_soil(name: str) -> str:
-    """The soil name if terra's library has it, else a ValueError listing the known names."""
+    """The soil name if terra's library has it, else a ValueError listing the known names.
+
+    Examples
+    --------
+    >>> check_soil("dry_sand")
+    'dry_sand'
+    >>> check_soil("moon_dust")
+    Traceback (most recent call last):
+        ...
+    ValueError: unknown soil 'moon_dust'; known soils: dry_sand, ...
+    """
     from terra import soils  # light: no sympy
 
     if name not in soils.names():

@@ -46,6 +46,27 @@ class BodyTrack:
         ``("box", (lx, ly, lz))`` or ``("cylinder", radius, width)`` (a wheel; axis along the body y axis) or
         ``("sphere", radius)``.
     colour : tuple of 3 floats in [0, 1]
+
+    Examples
+    --------
+    A box that moves 0.2 m forward in 2 s without turning; the arrays are stored as floats:
+
+    >>> t = np.linspace(0.0, 2.0, 3)
+    >>> body = BodyTrack("chassis", np.column_stack([0.1 * t, 0 * t, 0 * t + 0.45]),
+    ...                  np.repeat(np.eye(3)[None], 3, axis=0), ("box", (1.0, 0.6, 0.3)))
+    >>> body.positions.shape, body.rotations.shape, body.positions[-1].tolist()
+    ((3, 3), (3, 3, 3), [0.2, 0.0, 0.45])
+
+    A name that is not a VRML identifier, or rotations that do not match the positions, are refused:
+
+    >>> BodyTrack("1st wheel", np.zeros((3, 3)), np.repeat(np.eye(3)[None], 3, axis=0), ("sphere", 0.1))
+    Traceback (most recent call last):
+        ...
+    ValueError: VRML body name must be an identifier (letters, digits, _), got '1st wheel'
+    >>> BodyTrack("wheel", np.zeros((3, 3)), np.repeat(np.eye(3)[None], 2, axis=0), ("sphere", 0.1))
+    Traceback (most recent call last):
+        ...
+    ValueError: body wheel: positions (n, 3) and rotations (n, 3, 3) disagree: (3, 3) vs (2, 3, 3)
     """
 
     name: str
@@ -81,6 +102,18 @@ class TerrainMesh:
     y : (n_y,) array, increasing [m]
     heights : (n_x, n_y) array [m]
     colour : tuple of 3 floats
+
+    Examples
+    --------
+    A 3 x 2 grid with a 2 cm deep rut along x = 0.5 m:
+
+    >>> mesh = TerrainMesh([0.0, 0.5, 1.0], [-0.5, 0.5], [[0.0, 0.0], [-0.02, -0.02], [0.0, 0.0]])
+    >>> mesh.heights.shape, float(mesh.heights.min())
+    ((3, 2), -0.02)
+    >>> TerrainMesh([0.0, 1.0, 0.5], [-0.5, 0.5], np.zeros((3, 2)))
+    Traceback (most recent call last):
+        ...
+    ValueError: terrain grid: x and y must increase strictly and heights be finite
     """
 
     x: np.ndarray
@@ -184,7 +217,34 @@ def _terrain_nodes(terrain: TerrainMesh) -> list[str]:
 
 
 def vrml_text(times, bodies, terrain: TerrainMesh | None = None, max_frames: int = 400) -> str:
-    """The VRML97 animation as text (see :func:`write_vrml`)."""
+    """The VRML97 animation as text (see :func:`write_vrml`).
+
+    Examples
+    --------
+    One body over 2 s on a flat 2 x 2 terrain: the VRML97 header, one clock whose cycle is the duration, the
+    terrain as one quad, and four routes per body (clock to both interpolators, interpolators to the Transform):
+
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> box = BodyTrack("chassis", np.column_stack([0.1 * t, 0 * t, 0 * t + 0.45]),
+    ...                 np.repeat(np.eye(3)[None], 5, axis=0), ("box", (1.0, 0.6, 0.3)))
+    >>> text = vrml_text(t, [box], TerrainMesh([0.0, 1.0], [-1.0, 1.0], np.zeros((2, 2))))
+    >>> lines = text.splitlines()
+    >>> lines[0]
+    '#VRML V2.0 utf8'
+    >>> "DEF CLOCK TimeSensor { cycleInterval 2 loop TRUE }" in lines, "coordIndex [ 0 2 3 1 -1 ]" in text
+    (True, True)
+    >>> sum(line.startswith("ROUTE") for line in lines)
+    4
+    >>> next(line for line in lines if line.startswith("  key"))        # time fractions (t - t_0) / T
+    '  key [ 0 0.25 0.5 0.75 1 ]'
+
+    Times that do not advance are refused before anything is written:
+
+    >>> vrml_text([1.0, 1.0], [])
+    Traceback (most recent call last):
+        ...
+    ValueError: animation times must be a non-decreasing array of at least 2 samples spanning > 0 s
+    """
     t = np.asarray(times, dtype=float)
     if t.ndim != 1 or t.size < 2 or not np.all(np.diff(t) >= 0) or t[-1] <= t[0]:
         raise ValueError("animation times must be a non-decreasing array of at least 2 samples spanning > 0 s")
