@@ -38,7 +38,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def load_model(name: str):
-    """The :class:`mbs.Model` called ``name`` (gravity: Mars for rovers; it does not enter the derivation)."""
+    """The :class:`mbs.Model` called ``name`` (gravity: Mars for rovers; it does not enter the derivation).
+
+    Examples
+    --------
+    >>> load_model("double_pendulum").dof, load_model("double_pendulum").gravity
+    (2, (0.0, 0.0, -9.81))
+    >>> rover = load_model("planar_rocker_bogie")
+    >>> rover.dof, rover.gravity
+    (8, (0.0, 0.0, -3.71))
+    >>> load_model("curiosity")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown ROVER 'curiosity'; choose one of mer, rcle, planar_rocker_bogie, pendulum, double_pendulum
+    """
     import importlib
 
     if name not in MODELS:
@@ -50,7 +63,30 @@ def load_model(name: str):
 
 
 def summary_lines(model, code) -> list[str]:
-    """Human-readable sizes of a generated model."""
+    """Human-readable sizes of a generated model.
+
+    One line of sizes, one of bodies and joints, one of timings, one per generated function and, when the
+    code was generated with ``count_ops=True``, a total of the operation counts.
+
+    Examples
+    --------
+    >>> from mbs.derivation import derive, generate
+    >>> model = load_model("double_pendulum")
+    >>> code = generate(derive(model), count_ops=True)
+    >>> lines = summary_lines(model, code)
+    >>> for line in lines[:2]:
+    ...     print(line)
+    model double_pendulum: 2 DOF; q has 2 entries (2 joint coordinates), u has 2
+    bodies 2 (0 massless), joints 2, points 1, prescribed joints 0, constraints 0
+    >>> [line.split(":")[0].strip() for line in lines[3:]]
+    ['eom', 'points', 'bodies', 'total']
+    >>> total = sum(f.source.n_ops_before_cse for f in code.functions.values())
+    >>> lines[-1].startswith(f"  total  : operations {total} before CSE")
+    True
+    >>> from mbs.examples import pendulum, pendulum_system
+    >>> len(summary_lines(pendulum(), pendulum_system().code))  # generated without op counts: no total line
+    6
+    """
     n_massless = sum(b.mass_kg == 0.0 for b in model.bodies)
     lines = [
         f"model {model.name}: {model.dof} DOF; q has {len(code.q_names) + (7 if code.floating else 0)} entries "
