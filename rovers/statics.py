@@ -63,6 +63,14 @@ class MomentBalance:
         wheels and ``bodies`` indices of the bodies whose forces act on the subsystem.
     name : str
         What the row expresses (for error messages and docs).
+
+    Examples
+    --------
+    The differential of a rocker-bogie is one row with two terms: the left rocker's moment minus the right's.
+
+    >>> row = _example_model().balances[2]
+    >>> row.name, [term[0] for term in row.terms], [term[3] for term in row.terms]
+    ('differential: equal rocker moments', [1, -1], [(0, 2, 4), (1, 3, 5)])
     """
 
     terms: tuple
@@ -83,6 +91,16 @@ class StaticsModel:
         Body centres of mass [m].
     balances : tuple of MomentBalance
         The three suspension rows (the three whole-rover rows are added by :func:`static_wheel_loads`).
+
+    Examples
+    --------
+    >>> model = _example_model()
+    >>> model.contacts.shape, model.total_mass, len(model.balances)
+    ((6, 3), 174.0, 3)
+    >>> StaticsModel(model.contacts, [0.0], [[0.0, 0.0, 0.45]], model.balances)
+    Traceback (most recent call last):
+        ...
+    ValueError: every body mass must be > 0 kg, got [0.0]
     """
 
     contacts: np.ndarray
@@ -208,6 +226,21 @@ def rocker_bogie_balances(rocker_pivots, bogie_pivots, rocker_bodies, bogie_bodi
     -------
     tuple of MomentBalance
         Bogie left, bogie right, differential (M_L - M_R = 0).
+
+    Examples
+    --------
+    Wheels at x = 0.6, 0, -0.6 m and the bogie pivot at x = -0.2 m, a third of the way from the middle to the
+    rear wheel; the mass sits above the middle wheels. By the bogie's lever rule N_M = 2 N_R, by the pitch balance
+    N_F = N_R, so the loads are m g (1, 1, 2, 2, 1, 1) / 8:
+
+    >>> contacts = [[0.6, 0.5, 0], [0.6, -0.5, 0], [0, 0.5, 0], [0, -0.5, 0], [-0.6, 0.5, 0], [-0.6, -0.5, 0]]
+    >>> rows = rocker_bogie_balances([[0.1, 0.5, 0.4], [0.1, -0.5, 0.4]], [[-0.2, 0.5, 0.3], [-0.2, -0.5, 0.3]],
+    ...                              ((), ()), ((), ()))
+    >>> [row.name for row in rows]
+    ['left bogie about its pivot', 'right bogie about its pivot', 'differential: equal rocker moments']
+    >>> N = static_wheel_loads(StaticsModel(contacts, [174.0], [[0.0, 0.0, 0.45]], rows), 3.71)
+    >>> np.round(N * 8 / (174.0 * 3.71), 12).tolist()
+    [1.0, 1.0, 2.0, 2.0, 1.0, 1.0]
     """
     ey = np.array([0.0, 1.0, 0.0])
     wheels_side = ((0, 2, 4), (1, 3, 5))
@@ -231,6 +264,20 @@ def three_bogie_balances(side_pivots, rear_pivot, side_bodies, rear_bodies):
     rear_pivot : (3,) array
         Rear-bogie pivot (axis x), carries both rear wheels.
     side_bodies : pair of tuples of body indices; rear_bodies : tuple of body indices
+
+    Examples
+    --------
+    Wheels at x = 0.6, 0, -0.6 m, the side-bogie pivots midway between front and middle wheel, the rear pivot on
+    the centre line, the mass 0.1 m ahead of the middle wheels. The side bogies give N_F = N_M = a, the rear
+    bogie N_RL = N_RR = b; pitch 1.2 (a - b) = 0.1 m g and 4 a + 2 b = m g give a = 7 m g / 36, b = 4 m g / 36:
+
+    >>> contacts = [[0.6, 0.5, 0], [0.6, -0.5, 0], [0, 0.5, 0], [0, -0.5, 0], [-0.6, 0.5, 0], [-0.6, -0.5, 0]]
+    >>> rows = three_bogie_balances([[0.3, 0.5, 0.3], [0.3, -0.5, 0.3]], [-0.6, 0.0, 0.3], ((), ()), ())
+    >>> N = static_wheel_loads(StaticsModel(contacts, [174.0], [[0.1, 0.0, 0.45]], rows), 3.71)
+    >>> np.round(N * 36 / (174.0 * 3.71), 12).tolist()
+    [7.0, 7.0, 7.0, 7.0, 4.0, 4.0]
+    >>> rows[2].name, rows[2].terms[0][2].tolist()                  # the rear bogie turns about x
+    ('rear bogie about its pivot', [1.0, 0.0, 0.0])
     """
     ex, ey = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
     rows = [MomentBalance(((1, side_pivots[s], ey, ((0, 2), (1, 3))[s], side_bodies[s]),),
@@ -367,8 +414,23 @@ def statics_model(rover, q, qp=None) -> StaticsModel:
     the mbs model itself: for every free revolute joint that is not a wheel spin and not tied by a constraint,
     the moment of its subtree about the joint axis vanishes; for every linear constraint sum_k c_k q_k = b
     the virtual work M_k dq_k + M_dep dq_dep = 0 with dq_dep = -(c_k / c_dep) dq_k gives one row
-    M_k - (c_k / c_dep) M_dep = 0 for each independent joint k (the subtree moments M about the joint axes). For MER this is the two bogie rows and the
-    differential M_L = M_R; for RCL-E the three bogie rows.
+    M_k - (c_k / c_dep) M_dep = 0 for each independent joint k (the subtree moments M about the joint axes).
+    For MER this is the two bogie rows and the differential M_L = M_R; for RCL-E the three bogie rows.
+
+    Examples
+    --------
+    MER at rest: the rows come from its joints and its differential constraint; the six loads carry the weight
+    m g and are symmetric left/right:
+
+    >>> from rovers.rover_models import load_rover
+    >>> mer = load_rover("mer", (0.0, 0.0, -3.71))
+    >>> q, _ = mer.rest_state()
+    >>> model = statics_model(mer, q, np.zeros(mer.system.n_p))
+    >>> [row.name for row in model.balances]
+    ['bogie_left about its axis', 'bogie_right about its axis', 'constraint differential']
+    >>> N = static_wheel_loads(model, 3.71)
+    >>> bool(np.isclose(N.sum(), model.total_mass * 3.71)), bool(np.allclose(N[0::2], N[1::2])), model.total_mass
+    (True, True, 174.0)
     """
     system, model = rover.system, rover.system.model
     r_com, C = system.body_state(q, qp)
