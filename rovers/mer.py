@@ -95,6 +95,27 @@ def wheel_assembly(position: str, side: str, parent: str, origin, steered: bool,
 
     ``origin`` is the wheel centre in the parent frame. A steered wheel hangs from a bracket on a prescribed
     revolute joint about z through the wheel centre; the spin joint is about y.
+
+    Examples
+    --------
+    A steered corner wheel: bracket on a prescribed steering joint (z), the wheel spinning about y below it, with
+    the spin inertia of a solid disc, m r^2 / 2:
+
+    >>> bodies, joints, centre = wheel_assembly("front", "left", "rocker_left", (0.5, 0.1, -0.2), True, 2.0)
+    >>> [b.name for b in bodies], centre.name, centre.body
+    (['steer_front_left', 'wheel_front_left'], 'centre_front_left', 'wheel_front_left')
+    >>> for j in joints:
+    ...     print(j.name, j.parent, j.axis, j.prescribed)
+    steer_front_left rocker_left (0.0, 0.0, 1.0) True
+    spin_front_left steer_front_left (0.0, 1.0, 0.0) False
+    >>> round(bodies[1].inertia[1][1], 12) == round(2.0 * WHEEL_RADIUS_M ** 2 / 2, 12)
+    True
+
+    An unsteered middle wheel spins directly on its parent, at ``origin``:
+
+    >>> bodies, joints, _ = wheel_assembly("middle", "right", "bogie_right", (0.3, 0.0, -0.1), False, 2.5)
+    >>> len(bodies), joints[0].parent, joints[0].origin
+    (1, 'bogie_right', (0.3, 0.0, -0.1))
     """
     tag = f"{position}_{side}"
     bodies, joints = [], []
