@@ -27,7 +27,24 @@ CODE_VERSION = "mbs-codegen-2"
 
 @dataclass(frozen=True)
 class GeneratedSource:
-    """Source of one generated function, with its argument groups and output count."""
+    """Source of one generated function, with its argument groups and output count.
+
+    ``arg_groups`` names the entries of each positional argument, in order; ``n_outputs`` is the length of
+    the returned tuple; the operation counts are None unless the code was generated with ``count_ops=True``.
+
+    Examples
+    --------
+    >>> src = GeneratedSource("f", "def f(q, u): return (q[0] * u[0], cos(q[0]))",
+    ...                       (("q", ("q_a",)), ("u", ("u_a",))), 2, None, None)
+    >>> [group for group, _ in src.arg_groups], compile_source(src)([0.0], [2.0])
+    (['q', 'u'], (0.0, 1.0))
+    >>> from mbs.examples import pendulum_system
+    >>> eom = pendulum_system().code.functions["eom"].source
+    >>> eom.arg_groups
+    (('q', ('q_hinge',)), ('qp', ()), ('u_ext', ('u_hinge',)))
+    >>> len(compile_source(eom)([0.3], [], [1.0])) == eom.n_outputs
+    True
+    """
 
     name: str
     source: str
@@ -39,7 +56,18 @@ class GeneratedSource:
 
 @dataclass(frozen=True)
 class Block:
-    """One named array inside a generated function's flat output: offset into the buffer and shape."""
+    """One named array inside a generated function's flat output: offset into the buffer and shape.
+
+    Examples
+    --------
+    >>> from mbs.examples import pendulum_system
+    >>> layout = pendulum_system().code.functions["eom"]
+    >>> [(b.name, b.offset, b.shape) for b in layout.blocks]  # J_v, J_omega (3 x 1 each); a^0, alpha^0 (3 x 1)
+    [('J', 0, (2, 3, 1)), ('bias', 6, (2, 3, 1))]
+    >>> import math
+    >>> sum(math.prod(b.shape) for b in layout.blocks) == layout.size  # the blocks tile the buffer
+    True
+    """
 
     name: str
     offset: int
@@ -48,7 +76,25 @@ class Block:
 
 @dataclass(frozen=True)
 class FunctionLayout:
-    """Where the outputs of a generated function go: a buffer with constant and variable entries."""
+    """Where the outputs of a generated function go: a buffer with constant and variable entries.
+
+    The function returns the ``var_index`` entries; the ``const_index`` entries hold ``const_value`` (they do
+    not depend on q). :class:`mbs.system.System` fills the buffer this way.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from mbs.examples import pendulum_system
+    >>> layout = pendulum_system().code.functions["eom"]
+    >>> buf = np.zeros(layout.size)
+    >>> buf[list(layout.const_index)] = layout.const_value
+    >>> q = 0.3
+    >>> buf[list(layout.var_index)] = compile_source(layout.source)([q], [], [0.0])
+    >>> J_v = buf[:3]  # J block, first row group: velocity Jacobian of the bob (hinge -> bob = 1 m along -z)
+    >>> np.allclose(J_v, [-np.cos(q), 0.0, np.sin(q)]), sorted(layout.var_index + layout.const_index) == list(
+    ...     range(layout.size))
+    (True, True)
+    """
 
     source: GeneratedSource
     size: int
@@ -60,7 +106,19 @@ class FunctionLayout:
 
 @dataclass(frozen=True)
 class GeneratedCode:
-    """Hand-off from the symbolic to the numeric stage (strings and indices only; JSON round-trip)."""
+    """Hand-off from the symbolic to the numeric stage (strings and indices only; JSON round-trip).
+
+    Examples
+    --------
+    >>> from mbs.examples import pendulum_system
+    >>> code = pendulum_system().code
+    >>> code.q_names, code.u_names, code.body_names, code.floating
+    (('q_hinge',), ('u_hinge',), ('bob',), False)
+    >>> sorted(code.functions)
+    ['bodies', 'eom', 'points']
+    >>> GeneratedCode.from_json(code.to_json()) == code
+    True
+    """
 
     model_hash: str
     version: str
