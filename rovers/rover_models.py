@@ -47,6 +47,24 @@ class RoverModel:
     radius, width : float
         Wheel radius and width [m].
     fixed_base : bool
+
+    Examples
+    --------
+    MER's wheel bookkeeping, in the order FL, FR, ML, MR, RL, RR; at rest every wheel centre is one radius above
+    the ground z = 0:
+
+    >>> mer = load_rover("mer", (0.0, 0.0, -3.71))
+    >>> [mer.system.point_names[k] for k in mer.wheel_point[:3]], mer.system.u_names[mer.spin_u[0]]
+    (['centre_front_left', 'centre_front_right', 'centre_middle_left'], 'u_spin_front_left')
+    >>> q0, u0 = mer.rest_state()
+    >>> qp = np.zeros(mer.system.n_p)
+    >>> centres = mer.system.point_state(q0, u0, qp, qp).position[mer.wheel_point]
+    >>> bool(np.allclose(centres[:, 2], mer.radius)), mer.radius, round(mer.total_mass, 6)
+    (True, 0.13, 174.0)
+    >>> sorted(mer.prescribed())                                    # the four steering joints, held at 0 rad
+    ['steer_front_left', 'steer_front_right', 'steer_rear_left', 'steer_rear_right']
+    >>> mer.with_gravity((0.0, 0.0, -9.81)).system.gravity.tolist()
+    [0.0, 0.0, -9.81]
     """
 
     name: str
