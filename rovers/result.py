@@ -61,6 +61,23 @@ class RoverResult:
         Scenario summary values (``slope_deg``, ``tip_over_angle_deg``, ``direction``, ``energy_drift_rel``, ...).
     animation : tuple
         Body tracks (:class:`rovers.vrml.BodyTrack`) and the terrain mesh for the VRML file.
+
+    Examples
+    --------
+    A result is normally made by :func:`rovers.simulation.simulate_scenario`; by hand, 2 s of driving:
+
+    >>> cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=2.0)
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> series = {"x": 0.03 * t, "y": 0.04 * t, "slip": np.full((5, 6), 0.1), "sinkage": np.full((5, 6), 0.01)}
+    >>> r = RoverResult(cfg, t, series, "completed", "reached the end of the run", 0.5, 174.0, np.full(6, 107.59))
+    >>> r
+    RoverResult(rover='mer', scenario='flat', status='completed', t=[0, 2] s (5 samples), wall_time=0.5 s)
+    >>> r.sim_time
+    2.0
+    >>> RoverResult(cfg, t, series, "crashed", "", 0.5, 174.0, np.full(6, 107.59))
+    Traceback (most recent call last):
+        ...
+    ValueError: status must be one of ('completed', 'tipped_over', 'immobile', 'slid', 'left_terrain', 'failed'), ...
     """
 
     config: ScenarioConfig
@@ -101,6 +118,30 @@ def summary(result: RoverResult) -> dict:
     ``distance_m`` is the chassis displacement in the ground plane (x, y) from the first to the last sample;
     ``mean_slip`` the mean over the six wheels and the second half of the run (the start-up transient left out);
     ``max_sinkage_m`` the largest sinkage of any wheel at any time.
+
+    Examples
+    --------
+    2 s of driving 0.1 m along (0.06, 0.08) m; the wheels slip 0.5 while starting, then 0.1; one wheel sinks
+    12 mm once:
+
+    >>> cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=2.0)
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> slip = np.repeat([[0.5], [0.5], [0.1], [0.1], [0.1]], 6, axis=1)
+    >>> sinkage = np.full((5, 6), 0.01)
+    >>> sinkage[3, 2] = 0.012
+    >>> series = {"x": 0.03 * t, "y": 0.04 * t, "slip": slip, "sinkage": sinkage}
+    >>> r = RoverResult(cfg, t, series, "completed", "reached the end of the run", 0.5, 174.0, np.full(6, 107.59))
+    >>> s = summary(r)
+    >>> round(s["distance_m"], 12), round(s["mean_slip"], 12), s["max_sinkage_m"], s["real_time_factor"]
+    (0.1, 0.1, 0.012, 4.0)
+    >>> s["soil"], s["status"], s["wheel_order"]
+    ('dry_sand', 'completed', ['FL', 'FR', 'ML', 'MR', 'RL', 'RR'])
+
+    Quantities a run does not have are None (valid JSON), not NaN:
+
+    >>> bare = RoverResult(cfg, t, {"x": 0 * t, "y": 0 * t}, "completed", "", 0.5, 174.0, np.full(6, 107.59))
+    >>> summary(bare)["mean_slip"] is None, summary(bare)["max_sinkage_m"] is None
+    (True, True)
     """
     cfg = result.config
     s = result.series
