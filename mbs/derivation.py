@@ -45,7 +45,25 @@ __all__ = ["Derivation", "GeneratedCode", "derive", "generate", "CODE_VERSION"]
 
 @dataclass(frozen=True)
 class Derivation:
-    """Symbolic result of :func:`derive`: the model, its tree kinematics and the derivation time (s)."""
+    """Symbolic result of :func:`derive`: the model, its tree kinematics and the derivation time (s).
+
+    Examples
+    --------
+    A cart (mass m_c) sliding along x with a rod hinged about y, centre of mass 0.3 m below the hinge: the
+    textbook mass matrix [[m_c + m_r, -m_r l cos(q)], [-m_r l cos(q), I + m_r l^2]] with l = 0.3 m.
+
+    >>> import sympy as sp
+    >>> from mbs.examples import pendulum_on_cart
+    >>> d = derive(pendulum_on_cart())
+    >>> d.model.name, d.kinematics.q, d.seconds > 0.0
+    ('pendulum_on_cart', (q_slide, q_swing), True)
+    >>> M = d.mass_matrix()
+    >>> s = {x.name: x for x in M.free_symbols}
+    >>> m_c, m_r, I_r, q = s["m_cart"], s["m_rod"], s["I_rod_yy"], s["q_swing"]
+    >>> expected = sp.Matrix([[m_c + m_r, -0.3 * m_r * sp.cos(q)], [-0.3 * m_r * sp.cos(q), I_r + 0.09 * m_r]])
+    >>> sp.simplify(M - expected) == sp.zeros(2, 2), "q_slide" in s  # no dependence on the cart position
+    (True, False)
+    """
 
     model: Model
     kinematics: TreeKinematics

@@ -84,6 +84,28 @@ class TreeKinematics:
     ``u_ext`` is ``u + up``: the generalized speeds followed by the prescribed joint rates; Jacobians have one
     column per entry of ``u_ext``. ``a_bias``/``alpha_bias`` are the accelerations at zero ``du/dt`` and zero
     prescribed acceleration (the velocity-product terms).
+
+    Examples
+    --------
+    A cart sliding along x carrying a rod hinged about y (centre of mass 0.3 m below the hinge):
+
+    >>> import sympy as sp
+    >>> from mbs.examples import pendulum_on_cart
+    >>> kin = tree_kinematics(pendulum_on_cart())
+    >>> kin.body_names, kin.u_ext, kin.floating
+    (('cart', 'rod'), (u_slide, u_swing), False)
+    >>> kin.Jv[1][:, 0].T, kin.Jw[1]  # the slide carries the rod along x; the hinge turns it about y
+    (Matrix([[1, 0, 0]]), Matrix([
+    [0, 0],
+    [0, 1],
+    [0, 0]]))
+
+    At zero du/dt the rod's centre of mass has the centripetal acceleration -u^2 (r_rod - r_hinge); the hinge
+    is the cart's centre of mass:
+
+    >>> u = kin.u[1]
+    >>> sp.simplify(kin.a_bias[1] + u**2 * (kin.r[1] - kin.r[0])) == sp.zeros(3, 1)
+    True
     """
 
     floating: bool

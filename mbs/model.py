@@ -46,7 +46,23 @@ __all__ = ["Body", "Joint", "Point", "LinearConstraint", "Model", "box_inertia",
 
 
 class ModelError(ValueError):
-    """A multibody model that cannot be built (raised at construction, before any derivation)."""
+    """A multibody model that cannot be built (raised at construction, before any derivation).
+
+    A subclass of ValueError; the message names the part, the quantity, its value and what is allowed.
+
+    Examples
+    --------
+    >>> Body("bob", -1.0, (0, 0, 0), box_inertia(1.0, 0.1, 0.1, 0.1))
+    Traceback (most recent call last):
+    ...
+    mbs.model.ModelError: body 'bob': mass_kg must be finite and >= 0, got -1.0
+    >>> bob = Body("bob", 1.0, (0, 0, -1.0), box_inertia(1.0, 0.1, 0.1, 0.1))
+    >>> try:
+    ...     Model("pendulum", (bob,), (Joint("hinge", "revolute", "world", "bob", axis=(0, 1, 0)),))
+    ... except ValueError as exc:
+    ...     print(type(exc).__name__, "-", exc)
+    ModelError - model gravity (m/s^2, world frame) is required, e.g. (0, 0, -3.71) for Mars
+    """
 
 
 def _vector3(name: str, value) -> tuple[float, float, float]:

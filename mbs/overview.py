@@ -138,7 +138,20 @@ def _sparsity(M, speeds) -> list[str]:
 
 
 def speeds_q(M):
-    """The coordinate symbols (names starting with ``q_``) that occur in ``M``."""
+    """The coordinate symbols (names starting with ``q_``) that occur in ``M``.
+
+    Examples
+    --------
+    The mass matrix of a double pendulum depends on the relative (elbow) angle only, not on the shoulder's:
+
+    >>> from mbs.derivation import derive
+    >>> from mbs.examples import double_pendulum
+    >>> speeds_q(derive(double_pendulum()).mass_matrix())
+    {q_elbow}
+    >>> import sympy as sp
+    >>> sorted(s.name for s in speeds_q(sp.Matrix([sp.Symbol("q_a") * sp.Symbol("u_a"), sp.Symbol("m")])))
+    ['q_a']
+    """
     return {s for s in M.free_symbols if s.name.startswith("q_")}
 
 
