@@ -23,7 +23,23 @@ _POSE = (("x", "x_m", 1.0), ("y", "y_m", 1.0), ("z", "z_m", 1.0), ("roll", "roll
 
 
 def timeseries_columns(result: RoverResult) -> dict:
-    """Column name -> 1-D array (n_t,), in the order written to ``timeseries.csv``."""
+    """Column name -> 1-D array (n_t,), in the order written to ``timeseries.csv``.
+
+    Examples
+    --------
+    Angles leave in degrees, per-wheel series become six columns with their unit, extras keep their name:
+
+    >>> from rovers.config import ScenarioConfig
+    >>> cfg = ScenarioConfig(rover="mer", scenario="tilt", soil="none", gravity=3.71, duration=1.0)
+    >>> t = np.array([0.0, 0.5, 1.0])
+    >>> series = {"x": 0 * t, "roll": np.radians([0.0, 5.0, 10.0]), "joint:rocker_left": np.radians([0, 1, 2]),
+    ...           "slip": np.zeros((3, 6)), "tilt": np.radians([0.0, 0.5, 1.0])}
+    >>> cols = timeseries_columns(RoverResult(cfg, t, series, "completed", "", 0.1, 174.0, np.zeros(6)))
+    >>> list(cols)[:6], list(cols)[-2:]
+    (['t_s', 'x_m', 'roll_deg', 'joint_rocker_left_deg', 'slip_FL', 'slip_FR'], ['slip_RR', 'tilt'])
+    >>> np.round(cols["roll_deg"], 12).tolist(), cols["slip_FL"].shape
+    ([0.0, 5.0, 10.0], (3,))
+    """
     s = result.series
     cols = {"t_s": np.asarray(result.t)}
     for key, name, factor in _POSE:
@@ -46,7 +62,25 @@ def timeseries_columns(result: RoverResult) -> dict:
 
 
 def write_summary(result: RoverResult, path) -> dict:
-    """Write ``summary.json`` (see :func:`rovers.result.summary`); returns the dict written."""
+    """Write ``summary.json`` (see :func:`rovers.result.summary`); returns the dict written.
+
+    Examples
+    --------
+    A 0.2 s passive swing of MER's suspension (fixed chassis, no ground): the file holds the returned dict, with
+    the scenario's energy check and no soil:
+
+    >>> import tempfile
+    >>> from rovers.config import ScenarioConfig
+    >>> from rovers.simulation import simulate_scenario
+    >>> cfg = ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71, duration=0.2)
+    >>> result = simulate_scenario(cfg)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     data = write_summary(result, os.path.join(tmp, "summary.json"))
+    ...     with open(os.path.join(tmp, "summary.json")) as fh:
+    ...         same = json.load(fh) == json.loads(json.dumps(data))
+    >>> same, data["status"], data["soil"], data["sim_time_s"], data["energy_drift_rel"] < 1e-6
+    (True, 'completed', None, 0.2, True)
+    """
     data = summary(result)
     with open(path, "w", encoding="utf-8") as fh:
         json.dump(data, fh, indent=2, sort_keys=False)
@@ -55,7 +89,27 @@ def write_summary(result: RoverResult, path) -> dict:
 
 
 def write_timeseries(result: RoverResult, path) -> None:
-    """Write ``timeseries.csv`` (columns: see the module docstring)."""
+    """Write ``timeseries.csv`` (columns: see the module docstring).
+
+    Examples
+    --------
+    One header row, then one row per output time (0.2 s at 0.01 s: 21 rows); the swing starts from the 10 deg
+    deflection of the suspension:
+
+    >>> import tempfile
+    >>> from rovers.config import ScenarioConfig
+    >>> from rovers.simulation import simulate_scenario
+    >>> cfg = ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71, duration=0.2)
+    >>> result = simulate_scenario(cfg)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     write_timeseries(result, os.path.join(tmp, "timeseries.csv"))
+    ...     with open(os.path.join(tmp, "timeseries.csv"), newline="") as fh:
+    ...         rows = list(csv.reader(fh))
+    >>> rows[0][:4], len(rows) - 1 == result.t.size
+    (['t_s', 'joint_bogie_left_deg', 'joint_bogie_right_deg', 'joint_rocker_left_deg'], True)
+    >>> rows[1][:4], rows[-1][0]
+    (['0', '-10', '-10', '10'], '0.2')
+    """
     cols = timeseries_columns(result)
     with open(path, "w", newline="", encoding="utf-8") as fh:
         writer = csv.writer(fh)
@@ -65,7 +119,24 @@ def write_timeseries(result: RoverResult, path) -> None:
 
 
 def write_plots(result: RoverResult, out_dir) -> list[str]:
-    """PNG plots of wheel loads, slip, sinkage and the trajectory; returns the file names written."""
+    """PNG plots of wheel loads, slip, sinkage and the trajectory; returns the file names written.
+
+    Only the quantities the run has are plotted.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from rovers.config import ScenarioConfig
+    >>> cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=2.0)
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> series = {"x": 0.05 * t, "y": 0 * t, "z": 0 * t, "normal_load": np.full((5, 6), 107.6)}
+    >>> result = RoverResult(cfg, t, series, "completed", "", 0.1, 174.0, np.full(6, 107.6))
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     names = write_plots(result, tmp)
+    ...     on_disk = sorted(os.listdir(tmp))
+    >>> names, on_disk
+    (['wheel_loads.png', 'trajectory.png'], ['trajectory.png', 'wheel_loads.png'])
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -111,7 +182,25 @@ def write_plots(result: RoverResult, out_dir) -> list[str]:
 
 
 def write_outputs(result: RoverResult, out_dir, plots: bool = True, animation: bool = True) -> dict:
-    """Write everything of a run into ``out_dir`` (created); returns the summary dict."""
+    """Write everything of a run into ``out_dir`` (created); returns the summary dict.
+
+    Examples
+    --------
+    A 0.2 s passive swing (no ground, so no wheel plots; ``plots=False`` skips matplotlib altogether):
+
+    >>> import tempfile
+    >>> from rovers.config import ScenarioConfig
+    >>> from rovers.simulation import simulate_scenario
+    >>> cfg = ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71, duration=0.2)
+    >>> result = simulate_scenario(cfg)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     data = write_outputs(result, os.path.join(tmp, "run"), plots=False)
+    ...     files = sorted(os.listdir(os.path.join(tmp, "run")))
+    ...     with open(os.path.join(tmp, "run", "animation.wrl")) as fh:
+    ...         header = fh.readline().strip()
+    >>> files, header, data["status"]
+    (['animation.wrl', 'summary.json', 'timeseries.csv'], '#VRML V2.0 utf8', 'completed')
+    """
     from rovers.vrml import write_vrml
 
     os.makedirs(out_dir, exist_ok=True)
