@@ -47,7 +47,31 @@ _METHODS = {"DOP853": integrate.DOP853, "RK45": integrate.RK45, "RK23": integrat
 
 @dataclass(frozen=True)
 class State:
-    """What ``loads`` sees at one instant: time, q, u, extra states z, point kinematics (world axes)."""
+    """What ``loads`` sees at one instant: time, q, u, extra states z, point kinematics (world axes).
+
+    Examples
+    --------
+    A double pendulum (rods 1 m and 0.8 m, point ``tip`` at the end of the second): the first State handed to
+    ``loads`` is the initial one, and the tip's world position is the closed form
+    -(l_1 sin q_1 + l_2 sin(q_1 + q_2), 0, l_1 cos q_1 + l_2 cos(q_1 + q_2)).
+
+    >>> import math
+    >>> from mbs.build import build_system
+    >>> from mbs.examples import double_pendulum
+    >>> seen = []
+    >>> def loads(t, state):
+    ...     seen.append(state)
+    ...     return Loads()
+    >>> result = simulate(build_system(double_pendulum(), cache=False), (0.0, 0.01), [0.2, -0.1], [0.0, 0.0],
+    ...                   loads=loads)
+    >>> first = seen[0]
+    >>> first.t, first.q.tolist(), first.z.size, first.points.position.shape
+    (0.0, [0.2, -0.1], 0, (1, 3))
+    >>> q1, q2 = 0.2, -0.1
+    >>> tip = [-(math.sin(q1) + 0.8 * math.sin(q1 + q2)), 0.0, -(math.cos(q1) + 0.8 * math.cos(q1 + q2))]
+    >>> np.allclose(first.points.position[0], tip, rtol=0.0, atol=1e-12)
+    True
+    """
 
     t: float
     q: np.ndarray
@@ -74,6 +98,19 @@ class Loads:
         dz/dt of the extra states (required when there are extra states).
     outputs : mapping name -> float
         Named quantities recorded as time series in :attr:`SimulationResult.outputs`.
+
+    Examples
+    --------
+    A hinge torque equal to the gravity moment m g l sin(q) holds the 1 kg, 1 m pendulum at rest at 0.3 rad:
+
+    >>> import math
+    >>> import mbs.examples as ex
+    >>> def hold(t, state):
+    ...     tau = 1.0 * 9.81 * 1.0 * math.sin(state.q[0])
+    ...     return Loads(joint_torque={"hinge": tau}, outputs={"tau": tau})
+    >>> r = simulate(ex.pendulum_system(), (0.0, 1.0), [0.3], [0.0], loads=hold)
+    >>> np.allclose(r.y[:, -1], [0.3, 0.0], atol=1e-9), np.allclose(r.outputs["tau"], 9.81 * math.sin(0.3))
+    (True, True)
     """
 
     point_force: np.ndarray | None = None
@@ -88,6 +125,22 @@ class Event:
     """An event ``function(t, y) -> float`` (zero crossing), as in :func:`scipy.integrate.solve_ivp`.
 
     ``terminal=True`` stops the run; ``direction`` > 0 triggers only on rising, < 0 only on falling crossings.
+
+    Examples
+    --------
+    The pendulum released at 0.3 rad first passes the bottom (q falling through 0) after a quarter period,
+    sqrt(l/g) K(sin^2(theta_0 / 2)) (complete elliptic integral K; l = (m l^2 + I_yy) / (m l) for the
+    small box bob):
+
+    >>> import math
+    >>> from scipy.special import ellipk
+    >>> import mbs.examples as ex
+    >>> bottom = Event("bottom", lambda t, y: y[0], terminal=True, direction=-1.0)
+    >>> r = simulate(ex.pendulum_system(), (0.0, 2.0), [0.3], [0.0], events=[bottom])
+    >>> l_eff = (1.0 + 2 * 0.01**2 / 12) / 1.0
+    >>> t_quarter = math.sqrt(l_eff / 9.81) * float(ellipk(math.sin(0.15) ** 2))
+    >>> r.status, abs(float(r.t_events["bottom"][0]) - t_quarter) < 1e-6
+    (1, True)
     """
 
     name: str
@@ -116,6 +169,18 @@ class SimulationResult:
     outputs : dict name -> ndarray (n_t,)
         Named time series: base ``roll``, ``pitch``, ``yaw``, ``tilt`` (rad, floating base only),
         ``kinetic_energy``, ``potential_energy`` (J), ``<point>_x/_y/_z`` (m, world), plus ``Loads.outputs``.
+
+    Examples
+    --------
+    >>> import mbs.examples as ex
+    >>> r = simulate(ex.pendulum_system(), (0.0, 2.0), [0.3], [0.0])
+    >>> r
+    SimulationResult(status=0, message='reached the end of t_span', t=[0 .. 2] (... samples), y.shape=(2, ...), ...)
+    >>> r.success, r.state_names, r.y.shape == (2, r.t.size), float(r.state("q_hinge")[0])
+    (True, ('q_hinge', 'u_hinge'), True, 0.3)
+    >>> energy = r.outputs["kinetic_energy"] + r.outputs["potential_energy"]  # conserved without loads
+    >>> float(np.ptp(energy)) < 1e-7
+    True
     """
 
     t: np.ndarray

@@ -62,6 +62,19 @@ class PointState:
         for a spinning wheel this is its hub frame (the wheel frame without the spin angle), see
         :func:`mbs.kinematics.spin_symmetric_bodies`
     angular_velocity : ndarray (n_points, 3)  inertial angular velocity of each point's body, rad/s
+
+    Examples
+    --------
+    The tip of a straight-down double pendulum (1 m + 0.8 m) with the shoulder turning at 1 rad/s about y:
+    v = omega x r = (0, 1, 0) x (0, 0, -1.8) = (-1.8, 0, 0).
+
+    >>> from mbs.build import build_system
+    >>> from mbs.examples import double_pendulum
+    >>> ps = build_system(double_pendulum(), cache=False).point_state([0.0, 0.0], [1.0, 0.0])
+    >>> np.allclose(ps.position, [[0.0, 0.0, -1.8]]), np.allclose(ps.velocity, [[-1.8, 0.0, 0.0]])
+    (True, True)
+    >>> np.allclose(ps.rotation[0], np.eye(3)), np.allclose(ps.angular_velocity, [[0.0, 1.0, 0.0]])
+    (True, True)
     """
 
     position: np.ndarray
