@@ -28,13 +28,37 @@ def _shape(name: str, radius: float, width: float):
 
 
 def terrain_mesh(terrain, x_range, y_range, max_cells=(160, 80)):
-    """A :class:`rovers.vrml.TerrainMesh` of ``terrain`` (heights with ruts) over the given ranges [m]."""
+    """A :class:`rovers.vrml.TerrainMesh` of ``terrain`` (heights with ruts) over the given ranges [m].
+
+    A deformable terrain is drawn on its own cell centres (``x_range``, ``y_range`` unused), every k-th cell with
+    the stride k rounded up so that at most ``max_cells`` samples remain; a plain terrain is sampled on
+    ``max_cells[0]`` x ``max_cells[1] // 2`` points over the ranges.
+
+    Examples
+    --------
+    A plain terrain with a 0.1 m cosine bump at x = 0.5..0.9 m:
+
+    >>> from terra.terrain import CosineBump, FlatSurface, Terrain
+    >>> bump = Terrain(CosineBump(FlatSurface(0.0), x_0=0.5, length=0.4, amplitude=0.1), None)
+    >>> mesh = terrain_mesh(bump, (0.0, 2.0), (-1.0, 1.0))
+    >>> mesh.heights.shape, mesh.x[[0, -1]].tolist(), round(float(mesh.heights.max()), 3)
+    ((160, 40), [0.0, 2.0], 0.1)
+
+    A deformable terrain of 200 x 100 cells of 2 cm is drawn on every second cell:
+
+    >>> import terra.soils
+    >>> from rovers.wheel_ground import deformable_terrain
+    >>> soft = deformable_terrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (-1.0, 3.0), (-1.0, 1.0))
+    >>> soft.thickness.shape, terrain_mesh(soft, None, None).heights.shape
+    ((200, 100), (100, 50))
+    """
     from rovers.vrml import TerrainMesh
 
     if hasattr(terrain, "cell_centres"):
         X, Y = terrain.cell_centres()
-        sx = max(1, X.shape[0] // max_cells[0])
-        sy = max(1, X.shape[1] // max_cells[1])
+        # stride rounded up, so that at most max_cells samples remain along each axis
+        sx = max(1, -(-X.shape[0] // max_cells[0]))
+        sy = max(1, -(-X.shape[1] // max_cells[1]))
         xs, ys = X[::sx, 0], Y[0, ::sy]
     else:
         xs = np.linspace(x_range[0], x_range[1], max_cells[0])
@@ -45,7 +69,31 @@ def terrain_mesh(terrain, x_range, y_range, max_cells=(160, 80)):
 
 
 def animation_tracks(rover, raw, terrain=None):
-    """(bodies, terrain mesh) of a raw run (:class:`rovers.simulation.RunOutput`)."""
+    """(bodies, terrain mesh) of a raw run (:class:`rovers.simulation.RunOutput`).
+
+    Returns a list of :class:`rovers.vrml.BodyTrack` (one per body of ``rover.system``, centre-of-mass positions
+    (n_t, 3) and rotations (n_t, 3, 3)) and the :class:`rovers.vrml.TerrainMesh` of ``terrain`` over the area
+    driven plus 1 m (None without a terrain).
+
+    Examples
+    --------
+    MER at rest, moved forward 5 cm per second by hand (only ``t`` and the coordinates of ``y`` are read):
+
+    >>> from terra.terrain import FlatSurface, Terrain
+    >>> from rovers.rover_models import load_rover
+    >>> from rovers.simulation import RunOutput
+    >>> mer = load_rover("mer", (0.0, 0.0, -3.71))
+    >>> q = np.column_stack([mer.rest_state(x=x)[0] for x in (0.0, 0.05, 0.1)])
+    >>> raw = RunOutput(np.array([0.0, 1.0, 2.0]), np.vstack([q, np.zeros((mer.system.n_u, 3))]), (), {},
+    ...                 "completed", "", 0.0, 0)
+    >>> bodies, mesh = animation_tracks(mer, raw, Terrain(FlatSurface(0.0), None))
+    >>> len(bodies) == mer.system.n_bodies, bodies[0].name, bodies[0].shape[0], bodies[4].name, bodies[4].shape
+    (True, 'chassis', 'box', 'wheel_front_left', ('cylinder', 0.13, 0.16))
+    >>> np.round(np.diff(bodies[0].positions[:, 0]), 12).tolist(), bool(np.allclose(bodies[0].rotations, np.eye(3)))
+    ([0.05, 0.05], True)
+    >>> mesh.heights.shape, bool(np.all(mesh.heights == 0.0))
+    ((160, 40), True)
+    """
     from rovers.vrml import BodyTrack
 
     system = rover.system
