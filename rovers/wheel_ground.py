@@ -62,7 +62,21 @@ def _lateral(soil, gravity):
 
 
 def soft_soil(soil, gravity: float, wheel=None):
-    """Steady-state soft-soil contact (terra Eqs. 1-17, side force, Wong reloading in ruts), no states."""
+    """Steady-state soft-soil contact (terra Eqs. 1-17, side force, Wong reloading in ruts), no states.
+
+    ``soil`` is a :class:`terra.Soil`, ``gravity`` [m/s^2] sets the soil's unit weight for the side force
+    (bulldozing), ``wheel`` a :class:`terra.Wheel` (default MER's).
+
+    Examples
+    --------
+    >>> import terra
+    >>> sand = terra.soils.get("dry_sand")
+    >>> contact = soft_soil(sand, 3.71)
+    >>> contact.n_states, contact.damping == SOFT_DAMPING, contact.radius
+    (0, True, 0.13)
+    >>> contact.lateral.K_y == sand.K, round(contact.lateral.unit_weight, 9) == SOIL_DENSITY * 3.71
+    (True, True)
+    """
     import terra
     from terra.interface import SoftSoilContact
 
@@ -72,7 +86,19 @@ def soft_soil(soil, gravity: float, wheel=None):
 
 
 def rheological_soil(soil, gravity: float, wheel=None):
-    """Rheological soft-soil contact (Eqs. 18-24): c_f, tau as in the module table, mu_v, mu_p fitted to Bekker."""
+    """Rheological soft-soil contact (Eqs. 18-24): c_f, tau as in the module table, mu_v, mu_p fitted to Bekker.
+
+    Examples
+    --------
+    One state per wheel (p_dyn); the element's creep time eta / c_f is ``RHEOLOGY_TAU``:
+
+    >>> import terra
+    >>> contact = rheological_soil(terra.soils.get("dry_sand"), 3.71)
+    >>> contact.n_states, contact.rheology.c_f == RHEOLOGY_C_F
+    (1, True)
+    >>> round(contact.rheology.eta / contact.rheology.c_f, 12) == RHEOLOGY_TAU, bool(contact.rheology.mu_v > 0)
+    (True, True)
+    """
     import terra
     from terra.interface import RheologicalContact
     from terra.rheology import fit_to_bekker
@@ -83,7 +109,19 @@ def rheological_soil(soil, gravity: float, wheel=None):
 
 
 def rigid_ground(radius: float, width: float, peak_friction: float | None = None):
-    """Rigid ground: penalty contact and the Burckhardt mu-slip curve, scaled to ``peak_friction`` if given."""
+    """Rigid ground: penalty contact and the Burckhardt mu-slip curve, scaled to ``peak_friction`` if given.
+
+    Examples
+    --------
+    The curve keeps its shape and peaks at the friction asked for:
+
+    >>> from terra.rigid_ground import SURFACES
+    >>> contact = rigid_ground(0.13, 0.16, peak_friction=0.6)
+    >>> round(contact.curve.peak_mu, 9), contact.curve.c_2 == SURFACES[RIGID_SURFACE].c_2
+    (0.6, True)
+    >>> contact.stiffness == RIGID_STIFFNESS, contact.n_states
+    (True, 0)
+    """
     from terra.interface import RigidGroundContact
     from terra.rigid_ground import SURFACES, BurckhardtCurve
 
@@ -95,7 +133,18 @@ def rigid_ground(radius: float, width: float, peak_friction: float | None = None
 
 
 def deformable_terrain(surface, soil, x_range, y_range, cell_size=0.02):
-    """A terra DeformableTerrain on ``surface`` that keeps ruts (layer 0.3 m, pure compaction)."""
+    """A terra DeformableTerrain on ``surface`` that keeps ruts (layer 0.3 m, pure compaction).
+
+    ``x_range``, ``y_range`` [m] bound the grid of square cells of ``cell_size`` [m].
+
+    Examples
+    --------
+    >>> import terra
+    >>> from terra.terrain import FlatSurface
+    >>> ground = deformable_terrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (0.0, 2.0), (-1.0, 1.0))
+    >>> ground.thickness.shape, ground.layer_thickness, ground.berm_fraction, float(ground.height(1.0, 0.0))
+    ((100, 100), 0.3, 0.0, 0.0)
+    """
     from terra.multipass import RepetitiveLoading
     from terra.terrain import DeformableTerrain
 
@@ -110,6 +159,35 @@ class SixWheelGround:
     ----------
     contact : terra.interface.GroundContact
     terrain : terra terrain (plain or deformable)
+
+    Examples
+    --------
+    Six wheels at rest on rigid ground, each pressed 0.1 mm in: the penalty spring gives k z = 100 N, straight
+    up in world axes, and no traction:
+
+    >>> from terra.terrain import FlatSurface, Terrain
+    >>> ground = SixWheelGround(rigid_ground(0.13, 0.16), Terrain(FlatSurface(0.0), None))
+    >>> centres = np.column_stack([[0.57, 0.57, 0.0, 0.0, -0.6, -0.6], [0.55, -0.55] * 3, np.full(6, 0.13 - 1e-4)])
+    >>> rest, axes = np.zeros((6, 3)), np.repeat(np.eye(3)[None], 6, axis=0)
+    >>> F, T, rates, out = ground.evaluate(0.0, centres, rest, axes, rest, np.zeros(6), ground.initial_state())
+    >>> np.round(F[:, 2], 9).tolist(), bool(np.all(F[:, :2] == 0.0)), rates.shape
+    ([100.0, 100.0, 100.0, 100.0, 100.0, 100.0], True, (0,))
+    >>> sorted(out)
+    ['drawbar_pull', 'forward_speed', 'normal_load', 'sinkage', 'slip']
+
+    On sand, driven at 20 % slip 10 mm deep, the wheels carry load and pull forward; a rheological contact
+    adds one soil state per wheel:
+
+    >>> import terra
+    >>> sand = terra.soils.get("dry_sand")
+    >>> soft = SixWheelGround(soft_soil(sand, 3.71), Terrain(FlatSurface(0.0), sand))
+    >>> centres[:, 2] = 0.13 - 0.01
+    >>> v, w = np.tile([0.05, 0.0, 0.0], (6, 1)), np.tile([0.0, 0.05 / 0.13 / 0.8, 0.0], (6, 1))
+    >>> F, T, rates, out = soft.evaluate(0.0, centres, v, axes, w, np.zeros(6), soft.initial_state())
+    >>> np.round(out["slip"], 9).tolist() == [0.2] * 6, bool(np.all(F[:, 2] > 0) and np.all(F[:, 0] > 0))
+    (True, True)
+    >>> SixWheelGround(rheological_soil(sand, 3.71), soft.terrain).state_names[:2]
+    ('ground0_FL', 'ground0_FR')
     """
 
     def __init__(self, contact, terrain):
