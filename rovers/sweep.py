@@ -68,7 +68,25 @@ def parse_angles(text: str) -> np.ndarray:
 
 
 def run_summary(config: ScenarioConfig, out_dir: str | None = None) -> dict:
-    """Run one scenario (in a worker) and return its summary dict; with ``out_dir`` also write its files."""
+    """Run one scenario (in a worker) and return its summary dict; with ``out_dir`` also write its files.
+
+    The files are ``summary.json`` and ``timeseries.csv`` (no plots, no animation: a sweep has many runs).
+
+    Examples
+    --------
+    Any scenario will do; a 0.2 s passive swing is quick:
+
+    >>> import tempfile
+    >>> cfg = ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71, duration=0.2)
+    >>> s = run_summary(cfg)
+    >>> s["status"], s["scenario"], s["sim_time_s"], s["energy_drift_rel"] < 1e-6
+    ('completed', 'passive-swing', 0.2, True)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     written = run_summary(cfg, os.path.join(tmp, "run"))
+    ...     files = sorted(os.listdir(os.path.join(tmp, "run")))
+    >>> files, written["status"]
+    (['summary.json', 'timeseries.csv'], 'completed')
+    """
     from rovers.outputs import write_outputs
     from rovers.result import summary
     from rovers.simulation import simulate_scenario
@@ -95,6 +113,17 @@ class SweepResult:
         The highest angle [rad] climbed, None if none was.
     summaries : tuple of dict
         The full summary of each run.
+
+    Examples
+    --------
+    Normally made by :func:`slope_sweep`; by hand:
+
+    >>> r = SweepResult(np.radians([0.0, 10.0, 20.0]), np.array([0.05, 0.3, 0.95]), np.array([0.45, 0.3, 0.02]),
+    ...                 np.array([True, True, False]), ("completed",) * 3, math.radians(10.0), ({}, {}, {}))
+    >>> r
+    SweepResult(3 slopes, highest climbed 10 deg)
+    >>> np.degrees(r.angles[~r.climbed]).tolist()
+    [20.0]
     """
 
     angles: np.ndarray
@@ -111,7 +140,25 @@ class SweepResult:
 
 
 def as_executor(executor) -> cf.Executor:
-    """A ``concurrent.futures.Executor`` from an executor or a dask distributed ``Client``."""
+    """A ``concurrent.futures.Executor`` from an executor or a dask distributed ``Client``.
+
+    Examples
+    --------
+    An executor passes through; a dask ``Client`` (here a stand-in with its ``get_executor``) gives its executor:
+
+    >>> with cf.ThreadPoolExecutor(max_workers=1) as pool:
+    ...     same = as_executor(pool) is pool
+    ...     class FakeClient:
+    ...         def get_executor(self):
+    ...             return pool
+    ...     via_client = as_executor(FakeClient()) is pool
+    >>> same, via_client
+    (True, True)
+    >>> as_executor(4)
+    Traceback (most recent call last):
+        ...
+    TypeError: executor must be a concurrent.futures.Executor or a dask Client, got <class 'int'>
+    """
     if isinstance(executor, cf.Executor):
         return executor
     if hasattr(executor, "get_executor"):  # dask.distributed.Client
@@ -144,6 +191,31 @@ def slope_sweep(base: ScenarioConfig, angles, executor=None, workers: int | None
     Returns
     -------
     SweepResult
+
+    Examples
+    --------
+    A real sweep runs 10 s of simulation per angle; here a stand-in ``runner`` returns the summary a run would,
+    with the travel efficiency 1 - s falling linearly to 0 at 0.5 rad (28.6 deg). A run counts as climbed when it
+    makes at least ``CLIMB_FRACTION`` = 0.2 of the commanded travel, i.e. up to 0.4 rad (22.9 deg):
+
+    >>> def runner(config, out_dir):
+    ...     slip = config.slope / 0.5
+    ...     return {"status": "completed", "mean_slip": slip, "distance_m": 0.0, "climb_time_s": 8.0,
+    ...             "uphill_distance_m": config.speed * 8.0 * (1.0 - slip)}
+    >>> base = ScenarioConfig(rover="mer", scenario="slope", soil="dry_sand", gravity=3.71, duration=10.0)
+    >>> with cf.ThreadPoolExecutor(max_workers=2) as pool:
+    ...     r = slope_sweep(base, np.radians([0.0, 10.0, 20.0, 25.0]), executor=pool, runner=runner)
+    >>> r
+    SweepResult(4 slopes, highest climbed 20 deg)
+    >>> r.climbed.tolist(), np.round(r.mean_slip, 3).tolist()
+    ([True, True, True, False], [0.0, 0.349, 0.698, 0.873])
+
+    Only a ``slope`` scenario can be swept:
+
+    >>> slope_sweep(base.with_(scenario="flat"), [0.0], runner=runner)
+    Traceback (most recent call last):
+        ...
+    ValueError: slope_sweep needs a 'slope' scenario config, got 'flat'
     """
     if base.scenario != "slope":
         raise ValueError(f"slope_sweep needs a 'slope' scenario config, got {base.scenario!r}")
