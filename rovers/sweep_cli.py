@@ -35,7 +35,31 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def write_sweep(result, out_dir) -> dict:
-    """Write sweep.csv, sweep.json and slip_vs_slope.png; returns the sweep.json content."""
+    """Write sweep.csv, sweep.json and slip_vs_slope.png; returns the sweep.json content.
+
+    ``result`` is a :class:`rovers.sweep.SweepResult`; angles leave in degrees, a NaN slip (a run that never
+    reached the slope) as null.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import numpy as np
+    >>> from rovers.sweep import SweepResult
+    >>> r = SweepResult(np.radians([0.0, 10.0, 20.0]), np.array([0.05, 0.3, np.nan]), np.array([0.45, 0.3, 0.0]),
+    ...                 np.array([True, True, False]), ("completed", "completed", "immobile"), math.radians(10.0),
+    ...                 ({}, {}, {}))
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     data = write_sweep(r, tmp)
+    ...     files = sorted(os.listdir(tmp))
+    ...     with open(os.path.join(tmp, "sweep.csv"), newline="") as fh:
+    ...         rows = list(csv.reader(fh))
+    >>> files
+    ['slip_vs_slope.png', 'sweep.csv', 'sweep.json']
+    >>> round(data["highest_slope_climbed_deg"], 9), data["mean_slip"], data["climbed"]
+    (10.0, [0.05, 0.3, None], [True, True, False])
+    >>> rows[0], rows[3]
+    (['slope_deg', 'mean_slip', 'uphill_distance_m', 'climbed', 'status'], ['20', 'nan', '0', '0', 'immobile'])
+    """
     import matplotlib
 
     matplotlib.use("Agg")
