@@ -53,7 +53,30 @@ def _need(module_name: str):
 
 
 def single_wheel_section(ctx: dict):
-    """Figs. 8-11: the dynamic single-wheel testbed (rovers.scenarios.single_wheel) against terra.tpm."""
+    """Figs. 8-11: the dynamic single-wheel testbed (rovers.scenarios.single_wheel) against terra.tpm.
+
+    Parameters
+    ----------
+    ctx : dict
+        Report context (not used by this section).
+
+    Returns
+    -------
+    parts : list of str
+        HTML fragments (paragraph, end-state table, one figure of four panels).
+    data : dict
+        ``status`` and ``message`` of the run, ``steady_state`` (end of run) and ``tpm`` (standalone TPM), each
+        with ``sinkage_m``, ``slip``, ``drawbar_pull_N``, ``rolling_resistance_N``.
+
+    Examples
+    --------
+    >>> parts, data = single_wheel_section({})
+    >>> data["status"], sum(p.startswith("<figure>") for p in parts)
+    (0, 1)
+    >>> end, tpm = data["steady_state"], data["tpm"]  # the dynamic run settles on the standalone TPM's sinkage
+    >>> abs(end["sinkage_m"] / tpm["sinkage_m"] - 1.0) < 0.02, abs(end["slip"] - tpm["slip"]) < 0.02
+    (True, True)
+    """
     sw = _need("rovers.scenarios.single_wheel")
     parser = argparse.ArgumentParser()
     sw.add_arguments(parser)
@@ -133,7 +156,34 @@ def _common_slip(wheel, soil, loads, target):
 
 
 def rovers_section(ctx: dict):
-    """MER vs RCL-E: static loads, flat-soil operating point, slip vs slope, gradeability, tip-over angles."""
+    """MER vs RCL-E: static loads, flat-soil operating point, slip vs slope, gradeability, tip-over angles.
+
+    Parameters
+    ----------
+    ctx : dict
+        Report context; ``ctx["dynamic"]`` adds short dynamic runs of each scenario (minutes; off by default,
+        ``ctx["dynamic_duration"]`` s each).
+
+    Returns
+    -------
+    parts : list of str
+        HTML fragments (tables, one figure, the dynamic runs' table or a notice).
+    data : dict
+        Per rover (``mer``, ``rcle``): mass, static loads, flat-soil slip, sinkage and torque, ``slip_vs_slope``
+        (slope in degrees -> slip, None beyond the gradeability), ``gradeability_deg``, tip-over angles.
+
+    Examples
+    --------
+    >>> parts, data = rovers_section({})
+    >>> sorted(data), parts[-1].startswith('<p class="notice">')  # no dynamic runs by default
+    (['mer', 'rcle'], True)
+    >>> mer = data["mer"]
+    >>> abs(sum(mer["static_loads_N"]) - mer["mass_kg"] * G_MARS) < 1e-9 * mer["mass_kg"] * G_MARS  # W_i carry m g
+    True
+    >>> slips = [s for s in mer["slip_vs_slope"].values() if s is not None]
+    >>> all(a < b for a, b in zip(slips, slips[1:])), float(max(slips)) < S_MAX  # a steeper slope needs more slip
+    (True, True)
+    """
     import terra
 
     _need("rovers.statics")
@@ -223,36 +273,99 @@ def _dynamic_runs(ctx: dict, out: dict):
                     f"Dynamic runs of {duration:g} s (rovers.simulation.simulate_scenario).")]
 
 
-def derivation_section(ctx: dict):
-    """Summary of the symbolic derivation of both rovers (mbs): sizes, operation counts, timings, checks."""
+def derivation_summary(name: str, system, q):
+    """One model's derivation figures: sizes, operation counts, timings and mass-matrix checks at ``q``.
+
+    The model is derived afresh with operation counts (``rovermob derive NAME --summary``; the cached code of
+    ``system`` does not count them); the mass matrix of ``system`` is checked for symmetry and positive
+    definiteness at ``q``.
+
+    Parameters
+    ----------
+    name : str
+        Model name known to ``rovermob derive`` (:data:`mbs.cli.MODELS`).
+    system : mbs.System
+        The numeric system of that model.
+    q : array_like
+        Generalized coordinates at which M(q) is checked (``system.q_names``).
+
+    Returns
+    -------
+    row : list
+        Name, bodies, n_q, n_u, prescribed joints, operations before / after CSE (None when not counted),
+        derivation and generation time (s), relative asymmetry of M and its smallest eigenvalue.
+    data : dict
+        The same figures by name (the report's JSON).
+    text : str or None
+        The ``rovermob derive --summary`` lines (None when :mod:`mbs.cli` is unavailable).
+
+    Examples
+    --------
+    The 1 kg pendulum on a 1 m rod with a 1 cm box bob: M = m l^2 + I_yy, I_yy = m (2 (0.01 m)^2) / 12.
+
+    >>> from mbs.examples import pendulum_system
+    >>> row, data, text = derivation_summary("pendulum", pendulum_system(), [0.3])
+    >>> row[:5], data["ops_after_cse"] < data["ops_before_cse"], data["mass_matrix_asymmetry"]
+    (['pendulum', 1, 1, 1, 0], True, 0.0)
+    >>> abs(data["mass_matrix_min_eig"] - (1.0 + 2 * 0.01**2 / 12)) < 1e-12
+    True
+    >>> text.splitlines()[0]
+    'model pendulum: 1 DOF; q has 1 entries (1 joint coordinates), u has 1'
+    """
     derivation = _need("mbs.derivation")
-    rm = _need("rovers.rover_models")
     try:
         from mbs.cli import load_model, summary_lines
     except ImportError:
         load_model = summary_lines = None
+    code, text = system.code, None
+    if load_model is not None:
+        # derive afresh with operation counts (the cached code does not count them)
+        model = load_model(name)
+        code = derivation.generate(derivation.derive(model), count_ops=True)
+        text = "\n".join(summary_lines(model, code))
+    counts = [(f.source.n_ops_before_cse, f.source.n_ops_after_cse) for f in code.functions.values()]
+    # operation counts are only recorded when the code was generated with count_ops=True
+    ops_before = None if any(a is None for a, _ in counts) else sum(a for a, _ in counts)
+    ops_after = None if any(b is None for _, b in counts) else sum(b for _, b in counts)
+    M = np.asarray(system.mass_matrix(q))
+    sym = float(np.max(np.abs(M - M.T)) / np.max(np.abs(M)))
+    eig = float(np.min(np.linalg.eigvalsh(0.5 * (M + M.T))))
+    row = [name, len(code.body_names), system.n_q, system.n_u, len(code.qp_names), ops_before, ops_after,
+           code.derive_seconds, code.generate_seconds, sym, eig]
+    data = {"bodies": len(code.body_names), "n_q": system.n_q, "n_u": system.n_u, "prescribed": len(code.qp_names),
+            "ops_before_cse": ops_before, "ops_after_cse": ops_after, "derive_s": code.derive_seconds,
+            "generate_s": code.generate_seconds, "mass_matrix_asymmetry": sym, "mass_matrix_min_eig": eig}
+    return row, data, text
+
+
+def derivation_section(ctx: dict):
+    """Summary of the symbolic derivation of both rovers (mbs): sizes, operation counts, timings, checks.
+
+    Each rover's figures come from :func:`derivation_summary` (its example runs on a pendulum; this section
+    derives MER and RCL-E afresh, a few seconds, and is exercised by ``tests/validation``).
+
+    Parameters
+    ----------
+    ctx : dict
+        Report context (not used by this section).
+
+    Returns
+    -------
+    parts : list of str
+        HTML fragments (paragraph, table, the ``rovermob derive --summary`` text of each rover).
+    data : dict
+        ``{"mer": {...}, "rcle": {...}}``, the ``data`` of :func:`derivation_summary`.
+    """
+    _need("mbs.derivation")
+    rm = _need("rovers.rover_models")
     rows, out, texts = [], {}, []
     for name in ("mer", "rcle"):
         rover = rm.load_rover(name, (0.0, 0.0, -G_MARS))
-        s, code = rover.system, rover.system.code
-        if load_model is not None:
-            # derive afresh with operation counts (the cached code does not count them)
-            model = load_model(name)
-            code = derivation.generate(derivation.derive(model), count_ops=True)
-            texts.append("\n".join(summary_lines(model, code)))
         q, _ = rover.rest_state()
-        counts = [(f.source.n_ops_before_cse, f.source.n_ops_after_cse) for f in code.functions.values()]
-        # operation counts are only recorded when the code was generated with count_ops=True
-        ops_before = None if any(a is None for a, _ in counts) else sum(a for a, _ in counts)
-        ops_after = None if any(b is None for _, b in counts) else sum(b for _, b in counts)
-        M = np.asarray(s.mass_matrix(q))
-        sym = float(np.max(np.abs(M - M.T)) / np.max(np.abs(M)))
-        eig = float(np.min(np.linalg.eigvalsh(0.5 * (M + M.T))))
-        rows.append([name, len(code.body_names), s.n_q, s.n_u, len(code.qp_names), ops_before, ops_after,
-                     code.derive_seconds, code.generate_seconds, sym, eig])
-        out[name] = {"bodies": len(code.body_names), "n_q": s.n_q, "n_u": s.n_u, "prescribed": len(code.qp_names),
-                     "ops_before_cse": ops_before, "ops_after_cse": ops_after, "derive_s": code.derive_seconds,
-                     "generate_s": code.generate_seconds, "mass_matrix_asymmetry": sym, "mass_matrix_min_eig": eig}
+        row, out[name], text = derivation_summary(name, rover.system, q)
+        rows.append(row)
+        if text is not None:
+            texts.append(text)
     parts = [H.paragraph("Kane's method (mbs) derives each rover's equations symbolically and generates numeric code "
                          "with common-subexpression elimination (rovermob derive ROVER --summary; the full "
                          "equations: rovermob derive ROVER --latex FILE). Mass matrix checked at the rest pose."),
