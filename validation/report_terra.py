@@ -310,23 +310,78 @@ def _static_wheel_check(plates):
 
 
 def measured_section(ctx: dict):
-    """The loop on the embedded Pavlov smooth-wheel data (plates fitted first), with its full report."""
+    """The loop on the embedded Pavlov smooth-wheel data (plates fitted first), with its full report.
+
+    Runs :func:`validation.loop.run_loop` on the 27 trials (five-fold cross-validation by default, every
+    library effect a candidate: about 15 s), then renders it with :func:`measured_parts`, whose example runs
+    a reduced loop on the same data.
+
+    Parameters
+    ----------
+    ctx : dict
+        Report context: ``ctx["plates"]`` (the plate fit of :func:`soil_section`, optional), ``ctx["folds"]``
+        (default 5), ``ctx["progress"]`` (callable, optional). The loop result is stored in ``ctx["loop"]``.
+
+    Returns
+    -------
+    parts, data
+        As :func:`measured_parts`.
+    """
     from validation.data import pavlov_smooth_wheel_path
     from validation.loop import run_loop
-    from validation.loop_report import loop_sections
     from validation.measured import read_testbed_csv
 
     data = read_testbed_csv(pavlov_smooth_wheel_path())
     say = ctx.get("progress") or (lambda m: None)
     result = run_loop(data, plates=ctx.get("plates"), folds=ctx.get("folds", 5), progress=say)
     ctx["loop"] = result
+    return measured_parts(result, ctx.get("plates"))
+
+
+def measured_parts(result, plates=None):
+    """The measured-data section rendered from a loop result on the Pavlov smooth-wheel data.
+
+    Parameters
+    ----------
+    result : validation.loop.LoopResult
+        The loop run on the embedded Pavlov & Johnson smooth-wheel data.
+    plates : validation.plate_fit.BekkerFit, optional
+        The plate fit; adds the static wheel press tests against the plate-fitted law.
+
+    Returns
+    -------
+    parts : list of str
+        HTML fragments: the data paragraph, the static-wheel check (with ``plates``) and the loop's report
+        (:func:`validation.loop_report.loop_sections`, level 3).
+    data : dict
+        ``result.to_json()``, plus ``static_wheel_force_rmse_N`` (N) with ``plates``.
+
+    Examples
+    --------
+    A reduced loop (two folds, only phi fitted, no effect tried) on the same 27 trials:
+
+    >>> from validation.data import pavlov_plates_path, pavlov_smooth_wheel_path
+    >>> from validation.loop import run_loop
+    >>> from validation.measured import read_testbed_csv
+    >>> from validation.plate_fit import fit_bekker_plates, read_pressure_sinkage_csv
+    >>> plates = fit_bekker_plates(read_pressure_sinkage_csv(pavlov_plates_path()))
+    >>> result = run_loop(read_testbed_csv(pavlov_smooth_wheel_path()), plates=plates, folds=2, fitted=("phi",),
+    ...                   max_effects=0)
+    >>> parts, data = measured_parts(result, plates)
+    >>> data["n_points"], "<h3>Static wheel tests against the plate fit</h3>" in parts, "<h3>Findings</h3>" in parts
+    (27, True, True)
+    >>> 0.0 < data["static_wheel_force_rmse_N"] < 1e3, sum(p.startswith("<figure>") for p in parts) >= 2
+    (True, True)
+    """
+    from validation.loop_report import loop_sections
+
     parts = [H.paragraph("Pavlov & Johnson's smooth wheel (r = 0.058 m, b = 0.05 m) in Soil Direct #90 sand, 27 "
                          "trials, slip -1 to 0.9. Baseline: terra's steady-state Wong-Reece wheel with Bekker's "
                          "k_eq and n from the plates (section 1) and c, phi, K fitted to the wheel data; then the "
                          "loop (validation.loop).")]
     out = result.to_json()
-    if ctx.get("plates") is not None:
-        fig, rmse, n_runs = _static_wheel_check(ctx["plates"])
+    if plates is not None:
+        fig, rmse, n_runs = _static_wheel_check(plates)
         parts += ["<h3>Static wheel tests against the plate fit</h3>",
                   H.paragraph(f"{n_runs} static press tests of the same smooth wheel: force RMSE {rmse:.3g} N "
                               "against the plate-fitted law."), fig]
@@ -335,33 +390,94 @@ def measured_section(ctx: dict):
     return parts, out
 
 
-def selftest_section(ctx: dict):
-    """The loop on synthetic data with each library effect hidden (and a run-order drift): what it finds."""
+#: the channel in which each hidden effect of the self-test shows (None: baseline data; "drift": run-order drift)
+SELFTEST_CHANNELS = {"slip_sinkage": "sinkage", "grouser": "torque", "rear_contact": "drawbar_pull",
+                     "multipass": "sinkage", "rate_dependence": "sinkage", "lateral_bulldozing": "lateral_force",
+                     "offset_drawbar_pull": "drawbar_pull", None: "drawbar_pull", "drift": "drawbar_pull"}
+
+
+def selftest_case(hidden):
+    """One row of the loop's self-test: synthetic data with ``hidden`` effect, the loop run, what it found.
+
+    Synthetic data from terra's own model (MER wheel, dry sand, 30 points, seed 1, noise on every channel)
+    with the effect ``hidden`` (None: none; ``"drift"``: a drift over run order, not in the library); the loop
+    with 3-fold cross-validation and at most two effects.
+
+    Parameters
+    ----------
+    hidden : str or None
+        An effect of :data:`validation.synthetic.TRUE_EFFECTS`, ``"drift"`` or None.
+
+    Returns
+    -------
+    row : list
+        The self-test table's row: hidden, expected, effects added, unexplained trends, channel, held-out RMSE
+        before and after, their ratio, true and fitted parameters.
+    data : dict
+        ``found`` (effects added), ``unexplained``, ``channel``, ``rmse_before``, ``rmse_after``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``hidden``.
+
+    Examples
+    --------
+    >>> row, data = selftest_case(None)  # baseline data: the loop must add nothing
+    >>> data["found"], data["channel"], row[0]
+    ([], 'drawbar_pull', 'none (baseline data)')
+    >>> row, data = selftest_case("multipass")  # named, and the sinkage RMSE at least halved
+    >>> data["found"], bool(data["rmse_after"] < 0.5 * data["rmse_before"])
+    (['multipass'], True)
+    """
     from validation.loop import run_loop
     from validation.synthetic import TRUE_EFFECTS, synthetic_data
 
+    if hidden not in SELFTEST_CHANNELS:
+        raise ValueError(f"hidden must be None, 'drift' or one of {', '.join(TRUE_EFFECTS)}; got {hidden!r}")
+    drift = hidden == "drift"
+    data = synthetic_data(None if drift or hidden is None else hidden, n_points=30, seed=1, drift=drift)
+    r = run_loop(data, folds=3, max_effects=2)
+    ch = SELFTEST_CHANNELS[hidden]
+    b, f = r.baseline.rmse[ch], r.final.rmse[ch]
+    expected = "none" if hidden is None else ("unexplained (run_index)" if drift else hidden)
+    found = ", ".join(r.effects_added) or "none"
+    unexpl = ", ".join(f"{u['channel']}~{u['covariate']}" for u in r.unexplained) or "none"
+    truth = TRUE_EFFECTS.get(hidden, {})
+    fitted = "; ".join(f"{k} = {H.fmt(r.final.fit.values[k])} +- {H.fmt(r.final.fit.stderr.get(k), 2)}"
+                       for k in truth if k in r.final.fit.values)
+    row = [hidden or "none (baseline data)", expected, found, unexpl, ch, b, f, f / b if b else None,
+           "; ".join(f"{k} = {H.fmt(v)}" for k, v in truth.items()) or "-", fitted or "-"]
+    return row, {"found": list(r.effects_added), "unexplained": r.unexplained, "channel": ch,
+                 "rmse_before": b, "rmse_after": f}
+
+
+def selftest_section(ctx: dict):
+    """The loop on synthetic data with each library effect hidden (and a run-order drift): what it finds.
+
+    One :func:`selftest_case` per hidden effect (nine loop runs, about 35 s; the example of
+    :func:`selftest_case` runs two of them).
+
+    Parameters
+    ----------
+    ctx : dict
+        Report context: ``ctx["progress"]`` (callable, optional).
+
+    Returns
+    -------
+    parts : list of str
+        HTML fragments (paragraph and the self-test table).
+    data : dict
+        ``str(hidden) -> data`` of :func:`selftest_case`.
+    """
+    from validation.synthetic import TRUE_EFFECTS
+
     say = ctx.get("progress") or (lambda m: None)
-    affected = {"slip_sinkage": "sinkage", "grouser": "torque", "rear_contact": "drawbar_pull",
-                "multipass": "sinkage", "rate_dependence": "sinkage", "lateral_bulldozing": "lateral_force",
-                "offset_drawbar_pull": "drawbar_pull", None: "drawbar_pull", "drift": "drawbar_pull"}
     rows, out = [], {}
     for hidden in [None] + list(TRUE_EFFECTS) + ["drift"]:
         say(f"validate: self-test, hidden effect {hidden}")
-        drift = hidden == "drift"
-        data = synthetic_data(None if drift or hidden is None else hidden, n_points=30, seed=1, drift=drift)
-        r = run_loop(data, folds=3, max_effects=2)
-        ch = affected[hidden]
-        b, f = r.baseline.rmse[ch], r.final.rmse[ch]
-        expected = "none" if hidden is None else ("unexplained (run_index)" if drift else hidden)
-        found = ", ".join(r.effects_added) or "none"
-        unexpl = ", ".join(f"{u['channel']}~{u['covariate']}" for u in r.unexplained) or "none"
-        truth = TRUE_EFFECTS.get(hidden, {})
-        fitted = "; ".join(f"{k} = {H.fmt(r.final.fit.values[k])} +- {H.fmt(r.final.fit.stderr.get(k), 2)}"
-                           for k in truth if k in r.final.fit.values)
-        rows.append([hidden or "none (baseline data)", expected, found, unexpl, ch, b, f, f / b if b else None,
-                     "; ".join(f"{k} = {H.fmt(v)}" for k, v in truth.items()) or "-", fitted or "-"])
-        out[str(hidden)] = {"found": list(r.effects_added), "unexplained": r.unexplained, "channel": ch,
-                            "rmse_before": b, "rmse_after": f}
+        row, out[str(hidden)] = selftest_case(hidden)
+        rows.append(row)
     parts = [H.paragraph("Synthetic data from terra's own model (MER wheel, dry sand, 30 points, noise on every "
                          "channel) with one effect the file does not declare; 3-fold cross-validation. The loop must "
                          "name the hidden effect and at least halve the held-out RMSE of the affected channel; "
