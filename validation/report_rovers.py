@@ -341,8 +341,7 @@ def derivation_summary(name: str, system, q):
 def derivation_section(ctx: dict):
     """Summary of the symbolic derivation of both rovers (mbs): sizes, operation counts, timings, checks.
 
-    Each rover's figures come from :func:`derivation_summary` (its example runs on a pendulum; this section
-    derives MER and RCL-E afresh, a few seconds, and is exercised by ``tests/validation``).
+    Each rover's figures come from :func:`derivation_summary`; both rovers are derived afresh (2-3 s).
 
     Parameters
     ----------
@@ -355,6 +354,16 @@ def derivation_section(ctx: dict):
         HTML fragments (paragraph, table, the ``rovermob derive --summary`` text of each rover).
     data : dict
         ``{"mer": {...}, "rcle": {...}}``, the ``data`` of :func:`derivation_summary`.
+
+    Examples
+    --------
+    >>> parts, data = derivation_section({})
+    >>> [(data[n]["n_u"], data[n]["prescribed"]) for n in ("mer", "rcle")]  # 15 DOF; 4 and 6 steering joints
+    [(15, 4), (15, 6)]
+    >>> all(d["mass_matrix_asymmetry"] < 1e-12 and d["mass_matrix_min_eig"] > 0.0 for d in data.values())
+    True
+    >>> sum(p.startswith("<pre>model ") for p in parts)  # the rovermob derive --summary text of each rover
+    2
     """
     _need("mbs.derivation")
     rm = _need("rovers.rover_models")
