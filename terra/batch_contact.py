@@ -250,13 +250,9 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, slip, beta, theta_2: flo
 
 def _side_force(r, r_s, b, sc, lateral, t1, ratio, beta, driving, w, arc, cos, tau_max):
     """Ishigami's side force (see :mod:`terra.lateral`) on its 16 + 16 nodes (w, arc, cos, tau_max there)."""
-    # Ishigami lateral shear displacement: j_y = r (v/(r omega)) (theta_1 - theta) tan(beta)
-    if driving:
-        j_y = r_s * ratio * arc * np.tan(np.abs(beta))[:, None]
-    else:
-        with np.errstate(invalid="ignore"):
-            j_y = r_s * ratio * arc * np.tan(np.abs(beta))[:, None]
-        j_y = np.where(np.isnan(j_y), np.inf, j_y)        # locked wheel: full sliding
+    # Ishigami lateral shear displacement: j_y = r (v/(r omega)) (theta_1 - theta) tan(beta), v/(r omega) capped
+    # at LATERAL_RATIO_CAP (terra.lateral: a locked wheel's infinite ratio would make F_y jump at beta = 0)
+    j_y = r_s * np.minimum(ratio, _lateral.LATERAL_RATIO_CAP) * arc * np.tan(np.abs(beta))[:, None]
     # Janosi-Hanamoto in the lateral direction: tau_y = (c + sigma tan phi)(1 - exp(-|j_y| / K_y))
     tau_y = tau_max * -np.expm1(-j_y / lateral.K_y)
     shear = r_s * b * _add(w * tau_y, axis=1)

@@ -103,14 +103,33 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     }
 
 
-def regularised_slip(v_x, omega, radius: float, speed_floor: float):
-    """Signed slip of Eq. (5) (errata convention) with the denominator floored at ``speed_floor``; in [-1, 1].
+#: half-width delta of the C^1 corner where the slip saturates at +-1 (see :func:`regularised_slip`)
+SLIP_CORNER = 0.05
 
-    Returns (slip, direction). The sign of u = v_x + r omega gives the direction of rolling (the slip is
-    mirrored for a wheel rolling backwards, as in terra.slip); ``direction`` = clip(u / v_floor, -1, 1) is that
-    sign, ramped linearly to zero below the speed floor. The longitudinal force and the spin torque are
-    multiplied by it, so that they vanish continuously at rest (a wheel at rest has no rolling resistance),
-    instead of jumping with the sign of a vanishing velocity (which makes an integrator chatter).
+
+def regularised_slip(v_x, omega, radius: float, speed_floor: float):
+    r"""Slip of Eqs. (3)–(5) (errata convention) floored at ``speed_floor``, and the forward-rolling weight.
+
+    Returns (slip, weight):
+
+    .. math::
+
+        i = \operatorname{clip}\left(\frac{r\omega - v_x}{\max(|r\omega|, |v_x|, v_{floor})}, -1, 1\right),
+        \qquad
+        w = \frac{1}{2}\left(1 + \frac{v_x + r\omega}{\max(|v_x| + |r\omega|, v_{floor})}\right)
+
+    sat is the saturation to [-1, 1] with a C^1 corner of half-width delta = ``SLIP_CORNER``: sat(x) = x for
+    |x| <= 1 - delta, sign(x) for |x| >= 1 + delta, and x - sign(x)(|x| - 1 + delta)^2 / (4 delta) between (a hard
+    clip would put a kink in the forces where a spinning wheel's centre stops, v_x = 0, and stall a stiff
+    integrator there; the corner changes the slip only above 1 - delta). i is the slip of a wheel rolling forwards; the same wheel seen rolling backwards (x mirrored) has slip -i.
+    A wheel–soil law F(i) that is not odd in the slip (compaction resistance opposes the travel) is evaluated
+    for both and blended, F = w F(i) + (1 - w) F_mirror(-i). w is 1 where the centre and the rim both move
+    forwards, 0 where both move backwards, and varies continuously through the two quadrants where they move
+    in opposite directions (a wheel spinning forwards while the rover slides back downhill: no jump between the
+    two branches; the smoothing w(w_l) has zero slope at 0 and 1, so that the blend also has no kink where a
+    wheel's centre or rim speed changes sign, which would stall a stiff integrator) and through rest (w = 1/2 at rest: the forward and backward compaction resistances cancel,
+    and what remains is the odd part of F(i) with i ~ slip velocity / v_floor, a regularised static friction).
+    The blended force is therefore a continuous function of (v_x, r omega) everywhere.
 
     Parameters
     ----------
@@ -125,20 +144,29 @@ def regularised_slip(v_x, omega, radius: float, speed_floor: float):
 
     Returns
     -------
-    slip, direction : ndarray
-        Signed slip in [-1, 1]; the ramped direction of rolling in [-1, 1].
+    slip, weight : ndarray
+        Slip of forward rolling in [-1, 1]; weight of the forward-rolling branch in [0, 1].
 
     Examples
     --------
-    >>> s, d = regularised_slip(np.array([0.8, 1.0, 0.0, -0.5]), np.array([10.0, 5.0, 0.0, -4.0]), 0.1, 1e-3)
-    >>> np.round(s, 12).tolist(), d.tolist()      # the last wheel rolls backwards, skidding
-    ([0.2, -0.5, 0.0, -0.2], [1.0, 1.0, 0.0, -1.0])
+    >>> s, w = regularised_slip(np.array([0.8, 1.0, 0.0, -0.5, -0.1]), np.array([10.0, 5.0, 0.0, -4.0, 3.0]),
+    ...                         0.1, 1e-3)
+    >>> np.round(s, 12).tolist()          # the fourth wheel rolls backwards, the last spins forwards sliding back
+    [0.2, -0.5, 0.0, 0.2, 1.0]
+    >>> np.round(w, 12).tolist()
+    [1.0, 1.0, 0.5, 0.0, 0.84375]
     """
     rim = radius * omega
-    u = v_x + rim
-    sign = np.where(u < 0, -1.0, 1.0)
-    scale = np.maximum(np.maximum(np.abs(rim), np.abs(v_x)), speed_floor)
-    # Eqs. (3)-(5), signed: i = (r omega - v)/max(|r omega|, |v|)
-    slip = np.minimum(np.maximum(sign * (rim - v_x) / scale, -1.0), 1.0)
-    direction = np.minimum(np.maximum(u / speed_floor, -1.0), 1.0)
-    return slip, direction
+    abs_v, abs_rim = np.abs(v_x), np.abs(rim)
+    scale = np.maximum(np.maximum(abs_rim, abs_v), speed_floor)
+    # Eqs. (3)-(5), signed: i = (r omega - v)/max(|r omega|, |v|), floored at v_floor ...
+    raw = (rim - v_x) / scale
+    # ... saturated at +-1 with a C^1 corner of half-width SLIP_CORNER: |i| - (|i| - 1 + delta)^2 / (4 delta)
+    a = np.abs(raw)
+    corner = np.minimum(np.maximum(a - (1.0 - SLIP_CORNER), 0.0), 2.0 * SLIP_CORNER)
+    slip = np.sign(raw) * (np.minimum(a, 1.0 + SLIP_CORNER) - corner * corner / (4.0 * SLIP_CORNER))
+    # linear forward weight w_l = (1 + (v_x + r omega)/max(|v_x| + |r omega|, v_floor))/2 ...
+    w_l = 0.5 + 0.5 * (v_x + rim) / np.maximum(abs_v + abs_rim, speed_floor)
+    # ... smoothed, w = 3 w_l^2 - 2 w_l^3 (flat at w_l = 0 and 1: C^1 across v_x = 0 and omega = 0)
+    weight = w_l * w_l * (3.0 - 2.0 * w_l)
+    return slip, weight

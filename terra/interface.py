@@ -30,10 +30,14 @@ towards the ground is q = c - r d, d = (n - (n.y_w) y_w)/|..|; the normal is sam
 fixed-point step).
 Penetration (sinkage below the local surface) z = (h(q) - q_z) n_z; contact point P = q + z n. Velocities:
 v_x = v.e_x, v_y = v.e_y, sinkage velocity z' = -v.n; spin omega = w.y_w. Slip (signed, errata convention)
-i = s_d (r omega - v_x)/max(|r omega|, |v_x|, v_floor) clipped to [-1, 1] (s_d = sign(v_x + r omega), -1 when
-rolling backwards; v_floor > 0 makes it continuous at rest); the longitudinal force and spin torque are scaled
-by clip((v_x + r omega)/v_floor, -1, 1) so that they vanish continuously at rest (see :func:`regularised_slip`;
-this also means no static friction: a wheel held only by friction creeps at speeds of order v_floor);
+i = (r omega - v_x)/max(|r omega|, |v_x|, v_floor) clipped to [-1, 1], the slip of forward rolling; a wheel rolling
+backwards is the mirror image with slip -i. The soft-soil laws (not odd in i: compaction resistance opposes the
+travel) are blended between the two, F = w F(i) + (1 - w) F_mirror(-i), with the forward weight
+w = (1 + (v_x + r omega)/max(|v_x| + |r omega|, v_floor))/2, which is continuous everywhere, including where the
+rim and the centre move in opposite directions and at rest (see :func:`regularised_slip`). At rest the compaction
+resistances cancel and the odd part of the law, with i ~ slip velocity / v_floor, acts as a regularised static
+friction (a wheel held only by friction creeps at speeds of order v_floor). The reported slip is the signed slip
+of the dominant rolling direction (i for w >= 1/2, -i otherwise, as :func:`terra.slip.longitudinal_slip`);
 slip angle beta = atan2(v_y, max(|v_x|, v_floor)).
 
 Implementations: :class:`SoftSoilContact` (steady-state terra with Wong's reloading in ruts),
@@ -221,11 +225,11 @@ class GroundContact:
             if np.shape(value) != shape or k < 1:
                 raise ValueError(f"{name} has shape {np.shape(value)}, expected {shape} (k wheels)")
         geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain)
-        slip, direction = regularised_slip(geo["v_x"], geo["omega"], self.radius, self.speed_floor)
+        slip, weight = regularised_slip(geo["v_x"], geo["omega"], self.radius, self.speed_floor)
         # slip angle beta = atan(v_y / v_x), floored at rest
         beta = np.arctan2(geo["v_y"], np.maximum(np.abs(geo["v_x"]), self.speed_floor))
         beta = np.minimum(np.maximum(beta, -1.5), 1.5)
-        parts, sd, extra = self._forces(geo, slip, direction, beta, np.asarray(states, dtype=float), terrain)
+        parts, sd, extra = self._forces(geo, slip, weight, beta, np.asarray(states, dtype=float), terrain)
         F_x, F_y, F_z, M = parts
         frame, rotation = geo["frame"], geo["rotation"]
         f_world = np.add.reduce(frame * np.concatenate([F_x[:, None], F_y[:, None], F_z[:, None]], axis=1)[:, None, :],
@@ -240,7 +244,8 @@ class GroundContact:
         # carrier frame: (R^T f_world, R^T tau_world), as rows f^T R
         carrier = np.concatenate([f_world[:, None], tau_world[:, None]], axis=1) @ rotation
         force, torque = carrier[:, 0], carrier[:, 1]
-        out = ContactOutputs(in_contact=geo["z"] > 0, slip=slip, slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
+        # reported slip: that of the dominant rolling direction (mirrored for a wheel rolling backwards)
+        out = ContactOutputs(in_contact=geo["z"] > 0, slip=np.where(weight >= 0.5, slip, -slip), slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
                              contact_point=geo["point"], contact_frame=frame, normal_force=F_z,
                              longitudinal_force=F_x, lateral_force=F_y, spin_torque=M, **extra)
         return force, torque, sd, out
@@ -267,7 +272,7 @@ class GroundContact:
     def _virgin(self, soil):
         raise NotImplementedError
 
-    def _forces(self, geo, slip, direction, beta, states, terrain):
+    def _forces(self, geo, slip, weight, beta, states, terrain):
         raise NotImplementedError
 
 
@@ -303,9 +308,10 @@ class _SoftSoilBase(GroundContact):
             return self._soil_constants(first)
         return SoilConstants.stack([self._soil_constants(s) for s in soils])
 
-    def _evaluate_soil(self, geo, slip, direction, beta, terrain, make_law, state=None):
-        """Eqs. 14-17 (and the side force) for all wheels; make_law(sc, z, z_s, z_u, p_u, k_u) -> p(z');
-        ``state`` the terrain's loading state at the contact points if already known."""
+    def _evaluate_soil(self, geo, slip, weight, beta, terrain, make_law, state=None):
+        """Eqs. 14-17 (and the side force) for all wheels, blended between forward rolling (slip i, weight w) and
+        its mirror image (slip -i, weight 1 - w; see :func:`regularised_slip`); make_law(sc, z, z_s, z_u, p_u, k_u)
+        -> p(z'); ``state`` the terrain's loading state at the contact points if already known."""
         z = np.minimum(np.maximum(geo["z"], 0.0), self.radius)
         # entry angle from the sinkage: z = r (1 - cos theta_1)
         theta_1 = np.arccos(1.0 - z / self.radius)
@@ -314,13 +320,28 @@ class _SoftSoilBase(GroundContact):
             state = terrain.loading_state(pts[:, 0], pts[:, 1])
         sc = self._soils(terrain, pts)
         law = make_law(sc, z, *state)
-        F_z, DP, M, R, F_y, p_bottom = soft_soil_forces(self.wheel, sc, theta_1, slip, beta, self.exit_angle, law,
-                                                        self.lateral, z)
+
+        def branch(i, sign):
+            F_z, DP, M, R, F_y, p_bottom = soft_soil_forces(self.wheel, sc, theta_1, i, beta, self.exit_angle, law,
+                                                            self.lateral, z)
+            # mirrored branch: drawbar pull and spin torque change sign with the rolling direction
+            return [F_z, sign * DP, -sign * M, R, F_y, p_bottom]
+
+        forward, backward = bool((weight > 0.0).any()), bool((weight < 1.0).any())
+        if forward and not backward:
+            parts = branch(slip, 1.0)
+        elif backward and not forward:
+            parts = branch(-slip, -1.0)
+        else:
+            w = weight
+            # F = w F(i) + (1 - w) F_mirror(-i): continuous through rest and through opposite rim/centre motion
+            parts = [w * a + (1.0 - w) * b for a, b in zip(branch(slip, 1.0), branch(-slip, -1.0))]
+        F_z, F_x, M, R, F_y, p_bottom = parts
         if self.wheel.grouser_count:
             grousers = self.wheel.grouser_count * (theta_1 + self.exit_angle * (z > 0)) / (2 * np.pi)
         else:
             grousers = np.zeros_like(theta_1)
-        return {"theta_1": theta_1, "z_s": state[0], "F_z": F_z, "F_x": direction * DP, "M": -direction * M,
+        return {"theta_1": theta_1, "z_s": state[0], "F_z": F_z, "F_x": F_x, "M": M,
                 "R": R, "F_y": F_y, "grousers": grousers, "p_bottom": p_bottom}
 
     def _outputs(self, res, n_wheels):
@@ -385,8 +406,8 @@ class SoftSoilContact(_SoftSoilBase):
         # Wong's reloading in the rut: local depth below the original surface is z_s + z'
         return lambda zp: reloading_pressure(z_s + zp, z_u, p_u, k_u, virgin)
 
-    def _forces(self, geo, slip, direction, beta, states, terrain):
-        res = self._evaluate_soil(geo, slip, direction, beta, terrain, self._make_law)
+    def _forces(self, geo, slip, weight, beta, states, terrain):
+        res = self._evaluate_soil(geo, slip, weight, beta, terrain, self._make_law)
         contact = geo["z"] > 0
         # soil pushes, never pulls: damping only while in contact, total normal force >= 0
         F_n = np.where(contact, np.maximum(res["F_z"] - self.damping * geo["v_n"], 0.0), 0.0)
@@ -483,7 +504,7 @@ class RheologicalContact(_SoftSoilBase):
         p_dot = np.where(contact, p_dot + np.abs(geo["v_x"]) / length * (p_in - p_dyn), 0.0)
         return p, p_dot
 
-    def _forces(self, geo, slip, direction, beta, states, terrain):
+    def _forces(self, geo, slip, weight, beta, states, terrain):
         pts = geo["point"]
         loading = terrain.loading_state(pts[:, 0], pts[:, 1])
         p, p_dot = self._element(geo, states, loading)
@@ -507,7 +528,7 @@ class RheologicalContact(_SoftSoilBase):
             # sigma(z') = p * p_shape(z') / p_shape(z); linear shape where the quasi-static curve is still zero
             return lambda zp: np.where(ok, scale * shape(zp), p_c * zp / np.maximum(z, 1e-12))
 
-        res = self._evaluate_soil(geo, slip, direction, beta, terrain, make_law, loading)
+        res = self._evaluate_soil(geo, slip, weight, beta, terrain, make_law, loading)
         F_n = np.where(geo["z"] > 0, np.maximum(res["F_z"], 0.0), 0.0)
         extra = self._outputs(res, len(F_n))
         extra["p_dyn"] = states[:, 0].copy()

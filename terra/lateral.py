@@ -22,6 +22,11 @@ Deviation from Ishigami et al.: their bulldozing term acts in full whenever beta
 |sin beta|, the share of the wheel's velocity that sweeps the side wall, so that the force is continuous at
 beta = 0 (a regularisation needed by an integrator) and equals theirs at beta = 90 deg.
 
+Second deviation: for a locked wheel (i = -1) the velocity ratio v/(r omega) is infinite, so j_y is infinite for
+any beta != 0 and the side force jumps to its sliding value at beta = 0 (Coulomb friction), which stalls an
+integrator. The ratio in j_y is capped at ``LATERAL_RATIO_CAP`` (20, the ratio at i = -0.95): the side force of a
+(nearly) locked wheel then rises steeply but continuously with beta, and is unchanged for i >= -0.95.
+
 Symbol table
 ------------
 =========  ================  ==========================================================  =========
@@ -56,6 +61,9 @@ from terra._checks import check_range, check_scalar
 from terra.contact import bekker_law
 from terra.slip import velocity_ratio
 from terra.stress_distribution import max_stress_angle, normal_stress
+
+#: cap on the velocity ratio v/(r omega) in j_y (a locked wheel's is infinite; see the module docstring)
+LATERAL_RATIO_CAP = 20.0
 
 #: Gauss–Legendre nodes per region (front theta_m..theta_1 and rear -theta_2..theta_m), cube substitution at the ends
 N_NODES = 16
@@ -190,8 +198,8 @@ def lateral_force(wheel, soil, lateral: LateralSoil, entry_angle, slip, slip_ang
     sigma = normal_stress(theta, theta_1, theta_m, wheel.radius, law, theta_2)
     with np.errstate(invalid="ignore", over="ignore"):
         # Ishigami lateral shear displacement: j_y = r (v/(r omega)) (theta_1 - theta) tan(beta)
-        j_y = r * velocity_ratio(i) * (theta_1 - theta) * np.tan(np.abs(beta))
-        j_y = np.where(np.isnan(j_y), np.inf, j_y)        # locked wheel: full sliding
+        # ... with v/(r omega) capped at LATERAL_RATIO_CAP (module docstring: continuity at beta = 0)
+        j_y = r * np.minimum(velocity_ratio(i), LATERAL_RATIO_CAP) * (theta_1 - theta) * np.tan(np.abs(beta))
     # Janosi-Hanamoto in the lateral direction: tau_y = (c + sigma tan phi)(1 - exp(-|j_y| / K_y))
     tau_y = (soil.c + sigma * math.tan(soil.phi)) * -np.expm1(-j_y / lateral.K_y)
     shear = r * b * np.sum(w * tau_y, axis=-1)

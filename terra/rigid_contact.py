@@ -68,14 +68,16 @@ class RigidGroundContact(GroundContact):
         """Rigid ground keeps no ruts: always 0."""
         return 0
 
-    def _forces(self, geo, slip, direction, beta, states, terrain):
+    def _forces(self, geo, slip, weight, beta, states, terrain):
         from terra.rigid_ground import friction_coefficient
 
         z = geo["z"]
         contact = z > 0
         # penalty normal force, soil/rock pushes only
         F_z = np.where(contact, np.maximum(self.stiffness * z - self.damping * geo["v_n"], 0.0), 0.0)
-        F_x = direction * friction_coefficient(slip, self.curve) * F_z
+        # mu(i) is odd in the slip, so the forward and mirrored branches coincide: F_x = mu(i) F_z, continuous at
+        # rest (i ~ slip velocity / v_floor there: regularised Coulomb friction)
+        F_x = friction_coefficient(slip, self.curve) * F_z
         scale = np.maximum(np.maximum(np.abs(geo["v_x"]), np.abs(self.radius * geo["omega"])), self.speed_floor)
         slip_y = np.minimum(np.maximum(geo["v_y"] / scale, -1.0), 1.0)
         F_y = -friction_coefficient(slip_y, self.curve) * F_z

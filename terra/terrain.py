@@ -331,8 +331,8 @@ class DeformableTerrain:
         X, Y = np.meshgrid(xs, ys, indexing="ij")
         return X, Y, (slice(i0, i1), slice(j0, j1))
 
-    def rut_depth(self, x, y):
-        """Rut depth z_s = H - t at (x, y), bilinear between cell centres, 0 outside the grid; m."""
+    def _bilinear(self, x, y, grids):
+        """Values of the cell fields ``grids`` at (x, y), bilinear between cell centres (0 outside the grid)."""
         fx = (np.asarray(x, dtype=float) - self.x_0) / self.cell_size - 0.5
         fy = (np.asarray(y, dtype=float) - self.y_0) / self.cell_size - 0.5
         inside = (fx > -0.5) & (fx < self.n_x - 0.5) & (fy > -0.5) & (fy < self.n_y - 0.5)
@@ -341,14 +341,22 @@ class DeformableTerrain:
         i = np.minimum(fx.astype(int), self.n_x - 2)
         j = np.minimum(fy.astype(int), self.n_y - 2)
         a, c = fx - i, fy - j
-        # z_s = H - t at the four neighbouring cell centres (i, j), (i+1, j), (i, j+1), (i+1, j+1), taken in one
-        # go from the flattened grid (indexed first: the grid may be large)
+        # the four neighbouring cell centres (i, j), (i+1, j), (i, j+1), (i+1, j+1), taken in one go from the
+        # flattened grid (indexed first: the grid may be large)
         offsets = np.array([0, self.n_y, 1, self.n_y + 1]).reshape((4,) + (1,) * np.ndim(i))
         corners = (i * self.n_y + j) + offsets
-        d = self.layer_thickness - np.take(self.thickness, corners)
         a_1, c_1 = 1 - a, 1 - c
-        z_s = a_1 * c_1 * d[0] + a * c_1 * d[1] + a_1 * c * d[2] + a * c * d[3]
-        return z_s if inside.all() else np.where(inside, z_s, 0.0)
+        out = []
+        for grid in grids:
+            d = np.take(grid, corners)
+            value = a_1 * c_1 * d[0] + a * c_1 * d[1] + a_1 * c * d[2] + a * c * d[3]
+            out.append(value if inside.all() else np.where(inside, value, 0.0))
+        return out
+
+    def rut_depth(self, x, y):
+        """Rut depth z_s = H - t at (x, y), bilinear between cell centres, 0 outside the grid; m."""
+        # z_s = H - t at the cell centres, interpolated
+        return self._bilinear(x, y, (self.layer_thickness - self.thickness,))[0]
 
     def height(self, x, y):
         """Height of the (rutted) surface at (x, y), m."""
@@ -368,13 +376,11 @@ class DeformableTerrain:
         return np.minimum(np.maximum(i, 0), self.n_x - 1), np.minimum(np.maximum(j, 0), self.n_y - 1), inside
 
     def loading_state(self, x, y):
-        """(z_s, z_u, p_u, k_u) of the cell containing (x, y) (virgin outside the grid), for
-        :func:`terra.multipass.reloading_pressure`."""
-        i, j, inside = self._cell_index(x, y)
-        z_u, p_u = self.z_u[i, j], self.p_u[i, j]
-        z_s = np.maximum(self.layer_thickness - self.thickness[i, j], 0.0)
-        if not inside.all():
-            z_u, p_u, z_s = (np.where(inside, a, 0.0) for a in (z_u, p_u, z_s))
+        """(z_s, z_u, p_u, k_u) at (x, y) for :func:`terra.multipass.reloading_pressure`, bilinear between cell
+        centres like the rut depth (virgin outside the grid), so that a wheel moving over the cells (in any
+        direction: a rover sliding back into its ruts) sees its soil change continuously."""
+        z_s, z_u, p_u = self._bilinear(x, y, (self.layer_thickness - self.thickness, self.z_u, self.p_u))
+        z_s = np.maximum(z_s, 0.0)
         # Wong's repetitive loading: k_u = k_0 + A_u z_u
         k_u = self.repetitive_loading.k_0 + self.repetitive_loading.A_u * z_u
         return z_s, z_u, p_u, k_u

@@ -6,6 +6,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 import terra
+from terra.contact_frame import SLIP_CORNER
 from terra.interface import RheologicalContact, RigidGroundContact, SoftSoilContact, WheelState, regularised_slip
 from terra.lateral import LateralSoil
 from terra.rheology import fit_to_bekker, quasi_static_pressure
@@ -103,9 +104,61 @@ def test_no_contact_gives_no_force():
 @settings(max_examples=40)
 @given(st.floats(0.01, 2.0), st.floats(0.1, 20.0))
 def test_regularised_slip_is_terra_slip_away_from_rest(v, omega):
-    s, _ = regularised_slip(np.array([v]), np.array([omega]), 0.13, 1e-3)
+    s, w = regularised_slip(np.array([v]), np.array([omega]), 0.13, 1e-3)
     expected = float(np.clip(longitudinal_slip(v, omega, 0.13), -1, 1))
-    assert math.isclose(float(s[0]), expected, rel_tol=1e-12, abs_tol=1e-15)
+    assert float(w[0]) == 1.0                      # both move forwards: the forward branch alone
+    if abs(expected) <= 1 - SLIP_CORNER:
+        assert math.isclose(float(s[0]), expected, rel_tol=1e-12, abs_tol=1e-15)
+    else:                                          # inside the C^1 corner: below |i|, by at most delta/4
+        assert abs(expected) - SLIP_CORNER / 4 - 1e-12 <= abs(float(s[0])) <= abs(expected) + 1e-12
+
+
+@settings(max_examples=60)
+@given(st.floats(-0.2, 0.2), st.floats(-0.2, 0.2))
+def test_regularised_slip_and_weight_are_continuous_everywhere(v, rim):
+    """Lipschitz bound on a small step in any direction (no jump at v = 0, r omega = 0, v + r omega = 0)."""
+    floor, h = 1e-3, 1e-9
+    base = regularised_slip(np.array([v]), np.array([rim / 0.13]), 0.13, floor)
+    for dv, dr in ((h, 0.0), (0.0, h), (-h, h), (h, -h)):
+        moved = regularised_slip(np.array([v + dv]), np.array([(rim + dr) / 0.13]), 0.13, floor)
+        for a, b in zip(base, moved):
+            assert abs(float(a[0] - b[0])) <= 4 * h / floor + 1e-12
+
+
+@settings(max_examples=30)
+@given(st.floats(0.002, 0.1), st.floats(0.0, 1.0), st.floats(-0.03, 0.03))
+def test_soft_soil_force_is_continuous_where_the_centre_reverses(rim, frac, v_y):
+    """A wheel spinning forwards while its centre stops and slides back (a rover stalling on a slope): the
+    forces change by O(dv) across v_x = 0 and across v_x = -r omega (the two branches meet without a jump)."""
+    model = soft(LAT)
+    omega = rim / WHEEL.radius
+
+    def forces(v):
+        ws = WheelState([0.0, 0.0, WHEEL.radius - 0.012], np.eye(3), [v, v_y * frac, 0.0], [0.0, omega, 0.0])
+        f, m, _, _ = model.evaluate(0.0, ws, [], FLAT)
+        return np.concatenate([f, m])
+
+    for v0 in (0.0, -rim):
+        jump = np.abs(forces(v0 + 1e-9) - forces(v0 - 1e-9)).max()
+        assert jump < 1e-3
+
+
+def test_wheel_at_rest_has_no_rolling_resistance_and_resists_slip_both_ways():
+    model = soft()
+
+    def longitudinal(v, rim):
+        ws = WheelState([0.0, 0.0, WHEEL.radius - 0.012], np.eye(3), [v, 0.0, 0.0], [0.0, rim / WHEEL.radius, 0.0])
+        return model.evaluate(0.0, ws, [], FLAT)[3].longitudinal_force
+
+    assert longitudinal(0.0, 0.0) == 0.0
+    # a slowly creeping wheel (slip velocity below v_floor): the force opposes the creep, odd in its direction
+    back, fwd = longitudinal(-2e-4, 0.0), longitudinal(2e-4, 0.0)
+    assert back > 0 > fwd and math.isclose(back, -fwd, rel_tol=1e-12)
+    # and it is the terra drawbar pull once the wheel rolls forwards faster than v_floor
+    s = 0.3
+    rolling = longitudinal(0.05 * (1 - s), 0.05)
+    ref = terra.contact_forces(WHEEL, SOIL, math.acos(1 - 0.012 / WHEEL.radius), s).drawbar_pull
+    assert math.isclose(rolling, ref, rel_tol=1e-9)
 
 
 def test_rigid_ground_penalty_and_mu_slip_curve():

@@ -69,12 +69,18 @@ def test_bulldozing_coefficients_at_zero_friction():
     assert math.isclose(D_1, 2.0, rel_tol=1e-9) and math.isclose(D_2, 1.0, rel_tol=1e-9)
 
 
-def test_locked_wheel_mobilises_the_full_lateral_shear():
-    # slip -1: the lateral shear displacement is unbounded, tau_y = c + sigma tan(phi)
-    f_locked = lateral_force(WHEEL, SOIL, LAT, 0.45, -1.0, math.radians(5)).shear
-    f_stiff = lateral_force(WHEEL, SOIL, LateralSoil(K_y=1e-9, unit_weight=LAT.unit_weight), 0.45, -1.0,
-                            math.radians(5)).shear
-    assert math.isclose(f_locked, f_stiff, rel_tol=1e-9)
+def test_locked_wheel_mobilises_nearly_the_full_lateral_shear_and_stays_continuous():
+    # slip -1: v/(r omega) is infinite; capped at LATERAL_RATIO_CAP the shear approaches c + sigma tan(phi)
+    def full(beta):
+        return lateral_force(WHEEL, SOIL, LateralSoil(K_y=1e-9, unit_weight=LAT.unit_weight), 0.45, -1.0, beta).shear
+
+    def locked(beta):
+        return lateral_force(WHEEL, SOIL, LAT, 0.45, -1.0, beta).shear
+
+    assert 0.95 < locked(math.radians(5)) / full(math.radians(5)) < 1.0
+    assert 0.995 < locked(math.radians(30)) / full(math.radians(30)) < 1.0
+    # ... and no jump at beta = 0 (the uncapped law would give the full shear at any beta != 0)
+    assert abs(locked(1e-9)) < 1e-4 * abs(full(1e-9))
 
 
 def test_bad_slip_angle_is_rejected():

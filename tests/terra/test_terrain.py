@@ -188,3 +188,24 @@ def test_rut_depth_is_bilinear_between_cell_centres_as_scipy_interpolates_it():
     # scalar in, scalar out; 2-d grids keep their shape
     assert np.ndim(ground.rut_depth(0.5, 0.25)) == 0 and float(ground.height(x[0], y[0])) == -got[0]
     assert ground.rut_depth(x.reshape(20, 25), y.reshape(20, 25)).shape == (20, 25)
+
+
+def test_loading_state_is_bilinear_too_so_a_wheel_sliding_back_into_its_rut_sees_no_jump():
+    from scipy.interpolate import RegularGridInterpolator
+
+    ground = DeformableTerrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (0.0, 1.0), (0.0, 0.5), 0.01,
+                               RepetitiveLoading(2e7, 5e8), 0.3, 1600.0, 0.0)
+    rng = np.random.default_rng(1)
+    ground.z_u[:] = rng.uniform(0.0, 0.03, ground.z_u.shape)
+    ground.p_u[:] = rng.uniform(0.0, 5e4, ground.p_u.shape)
+    ground.thickness[:] = 0.3 - 0.5 * ground.z_u
+    x, y = rng.uniform(0.02, 0.98, 300), rng.uniform(0.02, 0.48, 300)
+    X, Y = (np.arange(100) + 0.5) * 0.01, (np.arange(50) + 0.5) * 0.01
+    z_s, z_u, p_u, k_u = ground.loading_state(x, y)
+    for got, grid in ((z_s, 0.3 - ground.thickness), (z_u, ground.z_u), (p_u, ground.p_u)):
+        np.testing.assert_allclose(got, RegularGridInterpolator((X, Y), grid)(np.column_stack([x, y])),
+                                   rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(k_u, 2e7 + 5e8 * z_u, rtol=1e-12)
+    # across a cell boundary the state moves by O(dx), not by the jump between the cells
+    a, b = ground.loading_state(np.array([0.3 - 1e-9]), np.array([0.2])), ground.loading_state(0.3 + 1e-9, 0.2)
+    assert all(abs(float(u[0]) - float(v)) < 1e-3 * (1 + abs(float(v))) * 1e-3 for u, v in zip(a[:3], b[:3]))
