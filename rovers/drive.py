@@ -32,6 +32,9 @@ content of a slow drive, and K_I = 20 N m/rad puts the PI zero at K_I / K_p = 2 
 supplies the steady rolling-resistance torque within about a second. The torque limit 30 N m (PLACEHOLDER)
 is about twice the torque that fully mobilises the soil shear under a wheel's Earth load
 (mu ~ 0.6 x 285 N x 0.13 m ~ 22 N m) and about four times that under the Mars load.
+Braked wheels (:data:`MER_BRAKE`, the tilt table) hold their spin angle stiffly instead: with the soft speed
+loop the six wheels would share the braking torque equally (their integrators wind up together) and the lightly
+loaded uphill wheels would skid long before the rover's friction limit.
 
 References
 ----------
@@ -47,7 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DriveParameters", "DriveCommand", "MER_DRIVE", "reference_speed", "drive_torque",
+__all__ = ["DriveParameters", "DriveCommand", "MER_DRIVE", "MER_BRAKE", "reference_speed", "drive_torque",
            "integrator_rate", "traction_control_reference", "motor_torques", "command_torques"]
 
 
@@ -95,6 +98,12 @@ class DriveParameters:
 
 #: MER-like drive: gains and torque limit PLACEHOLDER (see the module docstring for how they were chosen)
 MER_DRIVE = DriveParameters(k_p=10.0, k_i=20.0, max_torque=30.0)  # PLACEHOLDER tuning
+
+#: Braked wheels (tilt table): a stiff hold of the spin angle, as the non-backdrivable gearmotors of a rover give.
+#: K_I = 2000 N m/rad holds a wheel within ~0.01 rad (1.3 mm of rim) under 20 N m; with J_eff ~ 0.5 kg m^2 the
+#: hold's natural frequency is sqrt(K_I / J_eff) ~ 63 rad/s and K_p = 50 N m s/rad damps it (zeta ~ 0.8).
+#: The holding torque limit 100 N m is a PLACEHOLDER (a gearbox holds far more than its motor drives).
+MER_BRAKE = DriveParameters(k_p=50.0, k_i=2000.0, max_torque=100.0)  # PLACEHOLDER tuning
 
 
 def traction_control_reference(omega_ref, v, radius, slip_target, min_reference_speed):

@@ -35,6 +35,7 @@ __all__ = ["setup", "finish", "gravity_vector", "LeftSideBump", "SETTLE_TIME", "
 
 SETTLE_TIME = 1.0  # s with the drives holding (speed 0) before the ramp
 RAMP_TIME = 1.0  # s from 0 to the commanded speed
+IMMOBILE_WINDOW = 3.0  # s of driving over which an immobile rover is recognised (summary status "immobile")
 TILT_IN = 2.0  # s over which the slope scenario's ground tilts from level to the slope (while driving)
 
 
@@ -133,7 +134,7 @@ def setup(cfg: ScenarioConfig):
 
 
 def _setup_ground_scenario(cfg: ScenarioConfig):
-    from rovers.drive import MER_DRIVE, DriveCommand, DriveParameters
+    from rovers.drive import MER_BRAKE, MER_DRIVE, DriveCommand, DriveParameters
     from rovers.rover_models import load_rover
     from rovers.simulation import RunSpec
 
@@ -154,7 +155,9 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     context = {"angle": angle}
     if cfg.scenario == "tilt":
         sign_w = (0, 2, 4) if direction == "lateral" else (0, 1)
+        # braked wheels: a stiff hold of each wheel's spin angle (non-backdrivable gearmotors)
         spec.command = DriveCommand("speed", (0.0,) * 6)
+        spec.drive = MER_BRAKE
         spec.uphill = np.array([0.0, 1.0]) if direction == "lateral" else np.array([1.0, 0.0])
         spec.uphill_wheels = sign_w
         spec.track_slide = True
@@ -169,7 +172,6 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     settle = SETTLE_TIME
     # driveaway: the full speed command is applied at once after settling (a start-up, not a gentle ramp)
     spec.ramp = _ramp(settle, RAMP_TIME if cfg.scenario != "driveaway" else 0.05)
-    spec.immobile_window = 3.0 if cfg.duration > settle + 5.0 else 0.0
     context["settle"] = settle
     if cfg.scenario == "slope" and angle > 0.0:
         # the rover settles and starts on level ground, then the ground tilts to the slope under it while it
@@ -179,6 +181,9 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
         spec.gravity = lambda t: gravity_vector(cfg.gravity, angle * min(1.0, max(0.0, (t - t0) / TILT_IN)))
         spec.chunk = 0.25
         context["settle"] = t0 + TILT_IN
+    # immobile: less than 10 % of the commanded travel over 3 s of driving (runs too short for a window: off)
+    spec.immobile_after = context["settle"]
+    spec.immobile_window = IMMOBILE_WINDOW if cfg.duration >= context["settle"] + IMMOBILE_WINDOW + 1.0 else 0.0
     return spec, context
 
 
@@ -256,7 +261,8 @@ def finish(cfg: ScenarioConfig, spec, context, raw) -> RoverResult:
         extra["climb_time_s"] = max(0.0, float(raw.t[-1]) - context.get("settle", 0.0)) if raw.t.size else 0.0
         if raw.t.size:
             half = raw.t >= 0.5 * (raw.t[-1] + context.get("settle", 0.0))
-            extra["climb_mean_slip"] = float(np.mean(series["slip"][half])) if "slip" in series else None
+            climbing = "slip" in series and bool(half.any()) and raw.t[-1] > context.get("settle", 0.0)
+            extra["climb_mean_slip"] = float(np.mean(series["slip"][half])) if climbing else None
     if cfg.scenario == "tilt":
         extra.update(_tilt_summary(cfg, spec, context, raw, series))
     if cfg.scenario == "obstacle":

@@ -15,9 +15,9 @@ State vector y = [q, u, x_I (6 PI integrators), ground states (6 x n_g)]. In eac
 
 Stop conditions (status of :class:`rovers.result.RoverResult`):
 ``tipped_over`` — the chassis tilts more than ``RunSpec.max_tilt`` from the table normal, or an uphill wheel
-carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last ``immobile_window`` seconds the chassis advanced
-less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) the chassis slides downhill
-faster than 2 cm/s; ``left_terrain`` — the chassis leaves the terrain grid; ``failed`` — the integrator stopped.
+carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last ``immobile_window`` seconds of driving the chassis advanced
+(along its heading; sliding back counts as negative) less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) the chassis slides downhill
+faster than 2 cm/s on average over 0.5 s; ``left_terrain`` — the chassis leaves the terrain grid; ``failed`` — the integrator stopped.
 """
 from __future__ import annotations
 
@@ -34,6 +34,8 @@ __all__ = ["RunSpec", "RunOutput", "run", "simulate_scenario"]
 
 #: per-wheel outputs recorded from the right-hand side (names in Loads.outputs: f"{key}_{wheel}")
 WHEEL_OUTPUTS = ("slip", "sinkage", "normal_load", "drawbar_pull", "torque")
+SLIDE_WINDOW = 0.5  # s over which the tilt table's slide check averages the downhill speed
+SLIDE_SPEED = 0.02  # m/s: a chassis sliding downhill faster than this (mean over SLIDE_WINDOW) has slid
 
 
 @dataclass
@@ -74,6 +76,9 @@ class RunSpec:
         Factor on the drive command (0 while the rover settles, then up to 1).
     immobile_window, immobile_fraction : float
         Immobility check (see module docstring); window 0 disables it.
+    immobile_after : float
+        Start of the driving phase [s]: the check looks only at windows that begin after it (not at the rover
+        held while it settles).
     track_slide : bool
         Stop with ``slid`` when the chassis slides downhill (tilt table), checked after ``slide_after`` s.
     """
@@ -101,6 +106,7 @@ class RunSpec:
     ramp: object = None
     immobile_window: float = 0.0
     immobile_fraction: float = 0.1
+    immobile_after: float = 0.0
     track_slide: bool = False
     slide_after: float = 0.0
     on_chunk: object = None
@@ -200,17 +206,26 @@ def _check_stop(spec: RunSpec, res, history):
             # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds)
             if loads[side].min() < 0.01 * max(loads.sum(), 1e-9) / 6:
                 return "tipped_over", f"uphill wheel lifted off at t = {t:.3f} s"
-        if spec.track_slide and spec.uphill is not None and t > spec.slide_after:
-            v_world = R @ y[sys.n_q:sys.n_q + 3]
-            if -(v_world[:2] @ spec.uphill) > 0.02:
-                return "slid", f"chassis slides downhill at {-(v_world[:2] @ spec.uphill):.3f} m/s, t = {t:.3f} s"
-        if spec.immobile_window > 0.0 and spec.command is not None and t >= spec.immobile_window:
+        if spec.track_slide and spec.uphill is not None and t > spec.slide_after + SLIDE_WINDOW:
+            # mean downhill speed over the last SLIDE_WINDOW s (not the instantaneous speed: a vibrating
+            # chassis whose braked wheels stick and slip in turn has not slid)
+            t_hist = np.array([h[0] for h in history])
+            k = int(np.searchsorted(t_hist, t - SLIDE_WINDOW - 1e-9))
+            v_down = -float((y[:2] - history[k][1]) @ spec.uphill) / max(t - t_hist[k], 1e-9)
+            if v_down > SLIDE_SPEED:
+                return "slid", f"chassis slides downhill at {v_down:.3f} m/s (mean over {t - t_hist[k]:.2f} s), " \
+                               f"t = {t:.3f} s"
+        if spec.immobile_window > 0.0 and spec.command is not None and \
+                t >= spec.immobile_after + spec.immobile_window:
             t_hist = np.array([h[0] for h in history])
             k = np.searchsorted(t_hist, t - spec.immobile_window)
-            advance = float(np.hypot(*(y[:2] - history[k][1])))
+            # progress along the chassis heading (a rover sliding back downhill does not advance)
+            heading = R[:2, 0] / max(float(np.hypot(*R[:2, 0])), 1e-12)
+            advance = float((y[:2] - history[k][1]) @ heading)
             commanded = float(np.mean(spec.command.values)) * spec.rover.radius * spec.immobile_window
             if commanded > 0 and advance < spec.immobile_fraction * commanded:
-                return "immobile", (f"advanced {advance:.4f} m in the last {spec.immobile_window:g} s "
+                verb = f"advanced {advance:.4f} m" if advance >= 0 else f"slid back {-advance:.4f} m"
+                return "immobile", (f"{verb} in the last {spec.immobile_window:g} s "
                                     f"(commanded {commanded:.4f} m) at t = {t:.3f} s")
     return None
 

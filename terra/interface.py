@@ -36,8 +36,9 @@ travel) are blended between the two, F = w F(i) + (1 - w) F_mirror(-i), with the
 w = (1 + (v_x + r omega)/max(|v_x| + |r omega|, v_floor))/2, which is continuous everywhere, including where the
 rim and the centre move in opposite directions and at rest (see :func:`regularised_slip`). At rest the compaction
 resistances cancel and the odd part of the law, with i ~ slip velocity / v_floor, acts as a regularised static
-friction (a wheel held only by friction creeps at speeds of order v_floor). The reported slip is the signed slip
-of the dominant rolling direction (i for w >= 1/2, -i otherwise, as :func:`terra.slip.longitudinal_slip`);
+friction (a wheel held only by friction creeps at speeds of order v_floor). The reported slip is i, mirrored (-i)
+for a wheel rolling backwards (w < 1/2 and omega <= 0, as :func:`terra.slip.longitudinal_slip`); a wheel spinning
+forwards while its centre slides back reports +1;
 slip angle beta = atan2(v_y, max(|v_x|, v_floor)).
 
 Implementations: :class:`SoftSoilContact` (steady-state terra with Wong's reloading in ruts),
@@ -244,8 +245,10 @@ class GroundContact:
         # carrier frame: (R^T f_world, R^T tau_world), as rows f^T R
         carrier = np.concatenate([f_world[:, None], tau_world[:, None]], axis=1) @ rotation
         force, torque = carrier[:, 0], carrier[:, 1]
-        # reported slip: that of the dominant rolling direction (mirrored for a wheel rolling backwards)
-        out = ContactOutputs(in_contact=geo["z"] > 0, slip=np.where(weight >= 0.5, slip, -slip), slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
+        # reported slip: mirrored for a wheel rolling backwards (centre and rim both backwards, or a locked wheel
+        # sliding back); a wheel spinning forwards while its centre slides back reports full slip, +1
+        backwards = (weight < 0.5) & (geo["omega"] <= 0.0)
+        out = ContactOutputs(in_contact=geo["z"] > 0, slip=np.where(backwards, -slip, slip), slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
                              contact_point=geo["point"], contact_frame=frame, normal_force=F_z,
                              longitudinal_force=F_x, lateral_force=F_y, spin_torque=M, **extra)
         return force, torque, sd, out

@@ -83,8 +83,7 @@ def test_slip_is_small_on_hard_ground(flat_run):
     assert s_hard < 0.05 < s_flat
 
 
-@pytest.mark.skip(reason="known gap: on soft soil the slope runs stall in the integrator where the wheels cross "
-                         "v + r omega = 0 under load (terra contacts without static friction); see docs/rovers.md")
+@pytest.mark.slow
 def test_slip_grows_with_slope(flat_run):
     slope = simulate_scenario(ScenarioConfig(scenario="slope", duration=6.0, slope=math.radians(15), **BASE))
     assert slope.extra["climb_mean_slip"] > float(np.mean(flat_run.series["slip"][-5:]))
@@ -94,8 +93,10 @@ def test_slip_grows_with_slope(flat_run):
 @pytest.mark.parametrize("direction, start_deg", [
     ("lateral", 34.0),
     pytest.param("longitudinal", 24.0, marks=pytest.mark.xfail(
-        reason="known gap: with braked wheels on the mu = 2.5 table MER creeps and slides at ~41 deg before the "
-               "polygon tip (55 deg); terra's contacts have no static friction", strict=False)),
+        reason="known gap: with stiffly braked wheels on the mu = 2.5 table MER's middle wheels lift at ~47 deg, "
+               "the suspension then drags the front wheels past their friction peak and MER slides at ~50 deg, "
+               "before the polygon tip (55 deg); the lift statics (33 deg, no tangential forces) do not predict it",
+        strict=False)),
 ])
 def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg):
     """Estimate: the smaller of the contact-polygon angle and the statics' first wheel lift (deformed pose)."""
@@ -121,3 +122,22 @@ def test_rcle_lateral_tilt_agrees_with_contact_polygon():
     assert r.status == "tipped_over", r.message
     assert r.extra["first_lift_exact"] is False
     assert abs(r.extra["tip_over_angle_deg"] - r.extra["tip_over_polygon_deg"]) < 3.0
+
+
+@pytest.mark.slow
+def test_slope_sweep_on_dry_sand_slip_grows_and_reports_the_highest_slope_climbed():
+    """Real MER runs: slip rises with the slope while the rover climbs, and the sweep names the highest slope
+    climbed. The quasi-static bound (drawbar pull of the six wheels at full slip < m g sin alpha on dry sand, see
+    docs/tutorials/04) says MER cannot climb 12 deg; it climbs on level ground and at 3 deg."""
+    import concurrent.futures as cf
+
+    from rovers.sweep import slope_sweep
+
+    base = ScenarioConfig(scenario="slope", duration=9.0, **BASE)
+    with cf.ThreadPoolExecutor(1) as pool:
+        sweep = slope_sweep(base, np.radians([0.0, 3.0, 6.0, 12.0]), executor=pool)
+    slips = [s["climb_mean_slip"] for s in sweep.summaries]
+    assert sweep.climbed[:2].all() and not sweep.climbed[3]
+    assert sweep.summaries[3]["status"] == "immobile"
+    assert slips[0] < slips[1] < slips[2]
+    assert sweep.highest_climbed in (pytest.approx(math.radians(3.0)), pytest.approx(math.radians(6.0)))
