@@ -41,8 +41,8 @@ import numpy as np
 WORLD = "world"
 JOINT_KINDS = ("revolute", "prismatic", "fixed", "free")
 
-__all__ = ["Body", "Joint", "Point", "LinearConstraint", "Model", "box_inertia", "cylinder_inertia", "WORLD",
-           "spin_symmetric_bodies"]
+__all__ = ["Body", "Joint", "Point", "LinearConstraint", "Model", "ModelError", "box_inertia", "cylinder_inertia",
+           "WORLD", "spin_symmetric_bodies"]
 
 
 class ModelError(ValueError):
