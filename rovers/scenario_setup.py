@@ -62,6 +62,26 @@ class LeftSideBump:
               w(y) = \tfrac12\left(1 + \tanh\frac{y - y_0}{\ell}\right)
 
     with the side blend w rising from 0 to 1 around y_0 = 0.25 m over ell = 0.05 m (so only y > 0 wheels climb).
+
+    Examples
+    --------
+    A 0.1 m bump, 0.4 m long, from x = 1 m: the full height H at its middle on the left (y > y_0), half of it on
+    the blend's centre line y = y_0, nothing on the right and nothing before or after it along x:
+
+    >>> bump = LeftSideBump(x_0=1.0, length=0.4, height_m=0.1)
+    >>> round(float(bump.height(1.2, 0.6)), 6), float(bump.height(1.2, 0.25)), bool(bump.height(1.2, -0.6) < 1e-12)
+    (0.1, 0.05, True)
+    >>> np.round(bump.height(np.array([0.9, 1.0, 1.1, 1.2, 1.4, 1.5]), 0.6), 6).tolist()
+    [0.0, 0.0, 0.05, 0.1, 0.0, 0.0]
+
+    The gradient (dh/dx, dh/dy) matches central finite differences of the height:
+
+    >>> x, y, e = 1.1, 0.27, 1e-6
+    >>> dh_dx, dh_dy = bump.gradient(x, y)
+    >>> fd_x = (bump.height(x + e, y) - bump.height(x - e, y)) / (2 * e)
+    >>> fd_y = (bump.height(x, y + e) - bump.height(x, y - e)) / (2 * e)
+    >>> bool(abs(dh_dx - fd_x) < 1e-7 and abs(dh_dy - fd_y) < 1e-7), bool(dh_dx > 0.5 and dh_dy > 0.4)
+    (True, True)
     """
 
     x_0: float
@@ -121,7 +141,40 @@ def _ground(cfg: ScenarioConfig, rover, x_range, surface=None):
 
 
 def setup(cfg: ScenarioConfig):
-    """(RunSpec, context dict) for the scenario of ``cfg``."""
+    """(RunSpec, context dict) for the scenario of ``cfg``, ready for :func:`rovers.simulation.run`.
+
+    Nothing is integrated here: the rover model is loaded (cached), the ground, gravity schedule, initial pose,
+    drive command and stop conditions are set. ``context`` carries what :func:`finish` needs (``angle`` [rad],
+    ``settle``: the time [s] the driving phase starts, ``direction`` for the tilt table).
+
+    Examples
+    --------
+    The slope scenario settles and starts on level ground; once settled (1 s), ramped up (1 s) and tilted in
+    (2 s) the gravity is turned by the slope, halfway through the tilt-in by half of it:
+
+    >>> import math
+    >>> from rovers.config import ScenarioConfig
+    >>> cfg = ScenarioConfig(rover="mer", scenario="slope", soil="dry_sand", gravity=3.71, duration=8.0,
+    ...                      slope=math.radians(20.0))
+    >>> spec, context = setup(cfg)
+    >>> spec.gravity(0.0).tolist(), context["settle"], spec.duration
+    ([-0.0, 0.0, -3.71], 4.0, 8.0)
+    >>> bool(np.allclose(spec.gravity(4.0), gravity_vector(3.71, math.radians(20.0))))
+    True
+    >>> bool(np.allclose(spec.gravity(3.0), gravity_vector(3.71, math.radians(10.0))))
+    True
+
+    The tilt table holds its start angle for 1 s, then rises at ``tilt_rate``; the wheels are braked
+    (commanded speed 0 with the stiff :data:`rovers.drive.MER_BRAKE` hold), not driven:
+
+    >>> from rovers.drive import MER_BRAKE
+    >>> tilt = cfg.with_(scenario="tilt", soil="none", slope=0.0, tilt_rate=math.radians(1.0))
+    >>> spec, context = setup(tilt)
+    >>> spec.drive is MER_BRAKE, spec.command.values, context["direction"], spec.track_slide
+    (True, (0.0, 0.0, 0.0, 0.0, 0.0, 0.0), 'lateral', True)
+    >>> bool(np.allclose(spec.gravity(11.0), gravity_vector(3.71, math.radians(10.0), "lateral")))
+    True
+    """
     from rovers.drive import MER_DRIVE, DriveCommand, DriveParameters
     from rovers.rover_models import load_rover
     from rovers.simulation import RunSpec
@@ -231,7 +284,33 @@ def _series(spec, raw):
 
 
 def finish(cfg: ScenarioConfig, spec, context, raw) -> RoverResult:
-    """Turn the raw run into a RoverResult with the scenario's summary values."""
+    """Turn the raw run into a RoverResult with the scenario's summary values.
+
+    ``cfg``, ``spec`` and ``context`` are those of :func:`setup`, ``raw`` the
+    :class:`rovers.simulation.RunOutput` of :func:`rovers.simulation.run`. The series are named for
+    :class:`rovers.result.RoverResult` (``x``, ``roll``, ``joint:<name>``, per-wheel ``slip``...); ``extra``
+    holds the scenario's summary values (energy drift, uphill distance, tip-over angles, ...).
+
+    Examples
+    --------
+    A 0.2 s passive swing (chassis fixed, no ground): the suspension starts from its deflected pose, swings,
+    and the total mechanical energy stays constant:
+
+    >>> from rovers.config import ScenarioConfig
+    >>> from rovers.simulation import run
+    >>> cfg = ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71, duration=0.2)
+    >>> spec, context = setup(cfg)
+    >>> raw = run(spec)
+    >>> result = finish(cfg, spec, context, raw)
+    >>> result.status, result.t.size == raw.t.size, float(result.t[-1])
+    ('completed', True, 0.2)
+    >>> round(math.degrees(float(result.series["joint:rocker_left"][0])), 9)
+    10.0
+    >>> result.extra["energy_reference_J"] > 0.0, result.extra["energy_drift_rel"] < 1e-6
+    (True, True)
+    >>> bool(np.isnan(result.static_loads).all())  # the chassis is held: no static wheel loads
+    True
+    """
     from rovers.animation import animation_tracks
     from rovers.statics import static_wheel_loads, statics_model
 
