@@ -82,6 +82,26 @@ class RunSpec:
         held while it settles).
     track_slide : bool
         Stop with ``slid`` when the chassis slides downhill (tilt table), checked after ``slide_after`` s.
+
+    Examples
+    --------
+    :func:`rovers.scenario_setup.setup` builds a RunSpec for every scenario; one can also be built by hand. The
+    MER suspension with its chassis held, no ground and no drive: without gravity it stays at rest exactly, under
+    Mars gravity the rocker released from 0.1 rad swings back:
+
+    >>> from rovers.rover_models import load_rover
+    >>> rover = load_rover("mer", (0.0, 0.0, -3.71), fixed_base=True)
+    >>> q0, u0 = rover.rest_state()
+    >>> spec = RunSpec(rover=rover, q0=q0, u0=u0, duration=0.1, gravity=lambda t: np.zeros(3))
+    >>> spec.ground is None, spec.command is None, spec.method, spec.chunk, round(math.degrees(spec.max_tilt), 9)
+    (True, True, 'DOP853', 0.25, 60.0)
+    >>> out = run(spec)
+    >>> out.status, float(np.abs(out.y - out.y[:, :1]).max())
+    ('completed', 0.0)
+    >>> q0[rover.system.q_names.index("q_rocker_left")] = 0.1
+    >>> out = run(RunSpec(rover=rover, q0=q0, u0=u0, duration=0.1, gravity=lambda t: np.array([0.0, 0.0, -3.71])))
+    >>> bool(out.y[0, -1] < 0.099)
+    True
     """
 
     rover: object
@@ -115,7 +135,45 @@ class RunSpec:
 
 @dataclass
 class RunOutput:
-    """Raw output of :func:`run` (turned into a RoverResult by the scenario)."""
+    """Raw output of :func:`run` (turned into a RoverResult by the scenario).
+
+    Attributes
+    ----------
+    t : ndarray (n_t,)
+        Output times [s], every ``RunSpec.dt_out`` s; consecutive chunks share their boundary sample once.
+    y : ndarray (n_y, n_t)
+        States named by ``state_names``: q, u, the six PI integrators ``x_I_<wheel>``, the ground states.
+    outputs : dict of ndarray (n_t,)
+        Recorded outputs (energies, per-wheel ``slip_<wheel>``, ``normal_load_<wheel>``, ...).
+    status, message : str
+        ``completed`` or the stop condition (module docstring) and what happened.
+    wall_time : float
+        Wall-clock time of the run [s]; ``nfev`` the right-hand side evaluations.
+    gravity : ndarray (n_t, 3)
+        Gravity [m/s^2] in force at each output time.
+
+    Examples
+    --------
+    Two chunks of 0.05 s sampled every 0.01 s give 11 samples with no duplicate at the chunk boundary:
+
+    >>> from rovers.rover_models import load_rover
+    >>> rover = load_rover("mer", (0.0, 0.0, -3.71), fixed_base=True)
+    >>> q0, u0 = rover.rest_state()
+    >>> q0[0] = 0.1  # q_rocker_left
+    >>> spec = RunSpec(rover=rover, q0=q0, u0=u0, duration=0.1, gravity=lambda t: np.array([0.0, 0.0, -3.71]),
+    ...                chunk=0.05, dt_out=0.01)
+    >>> out = run(spec)
+    >>> out.status, out.t.size, bool(np.allclose(np.diff(out.t), 0.01))
+    ('completed', 11, True)
+    >>> out.y.shape == (len(out.state_names), 11), out.state_names[0], out.state_names[-1], out.gravity.shape
+    (True, 'q_rocker_left', 'x_I_RR', (11, 3))
+
+    Released from rest, the kinetic energy first grows as t^2, while the total energy stays constant:
+
+    >>> T, V = out.outputs["kinetic_energy"], out.outputs["potential_energy"]
+    >>> round(float(T[2] / T[1]), 2), bool(np.ptp(T + V) < 1e-6 * T.max())
+    (4.0, True)
+    """
 
     t: np.ndarray
     y: np.ndarray
@@ -235,6 +293,22 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
     """Integrate ``spec`` chunk by chunk; stops early on a stop condition, keeps what it computed.
 
     ``progress``: a file (e.g. sys.stderr) for a line of progress every few seconds of wall time.
+
+    Examples
+    --------
+    The passive swing of :mod:`rovers.scenario_setup` (chassis fixed, no ground): 0.2 s in one chunk, sampled
+    every 0.01 s; the total mechanical energy is conserved to the integrator's tolerance:
+
+    >>> from rovers.config import ScenarioConfig
+    >>> from rovers.scenario_setup import setup
+    >>> spec, _ = setup(ScenarioConfig(rover="mer", scenario="passive-swing", soil="none", gravity=3.71,
+    ...                                duration=0.2))
+    >>> raw = run(spec)
+    >>> raw.status, raw.message, raw.t.size, float(raw.t[-1]), raw.nfev > 0
+    ('completed', 'reached the end of the run', 21, 0.2, True)
+    >>> E = raw.outputs["kinetic_energy"] + raw.outputs["potential_energy"]
+    >>> bool(np.ptp(E) < 1e-6 * raw.outputs["kinetic_energy"].max())
+    True
     """
     from mbs.simulate import simulate
 
