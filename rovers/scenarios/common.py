@@ -16,7 +16,25 @@ __all__ = ["add_common_arguments", "add_slope_argument", "run_cli"]
 
 def add_common_arguments(parser: argparse.ArgumentParser, duration: float, soil: bool = True,
                          speed: bool = True) -> None:
-    """The options every scenario shares (``duration`` is the scenario's default simulated time [s])."""
+    """The options every scenario shares (``duration`` is the scenario's default simulated time [s]).
+
+    ``soil=False`` leaves out ``--soil`` and ``--rheology`` (no ground or a rigid one), ``speed=False`` leaves out
+    ``--speed`` and ``--traction-control`` (no drive). The values stay as typed (gravity as a name); they are
+    converted and validated by :meth:`rovers.config.ScenarioConfig.from_cli` in :func:`run_cli`.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_common_arguments(parser, duration=20.0)
+    >>> args = parser.parse_args(["--out", "out_dir", "--rover", "rcle", "--gravity", "earth"])
+    >>> args.rover, args.soil, args.duration, args.gravity, args.speed, args.rheology, args.plots, args.max_wall_time
+    ('rcle', 'dry_sand', 20.0, 'earth', 0.05, False, True, None)
+    >>> parser = argparse.ArgumentParser()
+    >>> add_common_arguments(parser, duration=5.0, soil=False, speed=False)
+    >>> sorted(vars(parser.parse_args(["--out", "out_dir", "--no-plots"])).items())
+    [('animation', True), ('duration', 5.0), ('gravity', 'mars'), ('max_wall_time', None), ('out', 'out_dir'),
+     ('plots', False), ('quiet', False), ('rover', 'mer')]
+    """
     parser.add_argument("--rover", default="mer", help="rover model: mer or rcle (default mer)")
     if soil:
         parser.add_argument("--soil", default="dry_sand", help="soil name from terra.soils (default dry_sand)")
@@ -39,13 +57,64 @@ def add_common_arguments(parser: argparse.ArgumentParser, duration: float, soil:
 
 
 def add_slope_argument(parser: argparse.ArgumentParser, default: float) -> None:
-    """``--slope DEG`` (0 <= DEG < 90)."""
+    """``--slope DEG`` (0 <= DEG < 90), stored as ``slope_deg``; ``default`` in degrees.
+
+    Examples
+    --------
+    The degrees are turned into radians (and checked) once, when the configuration is built:
+
+    >>> import math
+    >>> from rovers.config import ScenarioConfig
+    >>> parser = argparse.ArgumentParser()
+    >>> add_common_arguments(parser, duration=10.0)
+    >>> add_slope_argument(parser, 10.0)
+    >>> parser.parse_args(["--out", "out_dir"]).slope_deg
+    10.0
+    >>> config = ScenarioConfig.from_cli(parser.parse_args(["--out", "out_dir", "--slope", "15"]), "slope")
+    >>> math.isclose(config.slope, math.radians(15.0)), config.gravity
+    (True, 3.71)
+    >>> ScenarioConfig.from_cli(parser.parse_args(["--out", "out_dir", "--slope", "95"]), "slope")
+    Traceback (most recent call last):
+    ...
+    ValueError: slope must lie in [0, 90) deg, got 95.0 deg
+    """
     parser.add_argument("--slope", dest="slope_deg", type=float, default=default,
                         help=f"slope angle in degrees, 0 <= DEG < 90 (default {default:g})")
 
 
 def run_cli(args: argparse.Namespace, scenario: str) -> int:
-    """Validate, simulate, write; print the summary's headline to stdout. Exit code 0 unless the run failed."""
+    """Validate, simulate, write; print the summary's headline to stdout. Exit code 0 unless the run failed.
+
+    Examples
+    --------
+    A 0.2 s passive swing (the options of ``rovermob simulate passive-swing``) written to a temporary directory:
+
+    >>> import os, tempfile
+    >>> from rovers.scenarios import passive_swing
+    >>> parser = argparse.ArgumentParser()
+    >>> passive_swing.add_arguments(parser)
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     args = parser.parse_args(["--out", tmp, "--duration", "0.2", "--no-plots", "--no-animation", "--quiet"])
+    ...     args.soil = "none"
+    ...     code = run_cli(args, "passive-swing")
+    ...     summary = json.load(open(os.path.join(tmp, "summary.json")))
+    ...     written = sorted(os.listdir(tmp))
+    {"rover": "mer", "scenario": "passive-swing", "status": "completed", "message": "reached the end of the run",
+     "sim_time_s": 0.2, "real_time_factor": ..., "distance_m": 0.0, "mean_slip": null}
+    >>> code, written, summary["status"], summary["energy_drift_rel"] < 1e-6
+    (0, ['summary.json', 'timeseries.csv'], 'completed', True)
+
+    Bad input raises ValueError before any work (nothing is written):
+
+    >>> args = parser.parse_args(["--out", "never_written", "--duration", "-1"])
+    >>> args.soil = "none"
+    >>> run_cli(args, "passive-swing")
+    Traceback (most recent call last):
+    ...
+    ValueError: duration [s] must lie in (0.0, 3600.0], got -1.0
+    >>> os.path.exists("never_written")
+    False
+    """
     from rovers.config import ScenarioConfig
 
     config = ScenarioConfig.from_cli(args, scenario)  # raises ValueError before any work
