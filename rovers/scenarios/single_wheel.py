@@ -85,7 +85,27 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 @dataclass(frozen=True)
 class SingleWheelBed:
-    """Inputs of one single-wheel run (SI units). ``speed`` None means the forward speed is free."""
+    """Inputs of one single-wheel run (SI units). ``speed`` None means the forward speed is free.
+
+    ``wheel`` and ``soil`` come from :mod:`terra.wheels` and :mod:`terra.soils`, ``contact`` is the wheel–ground
+    model (:class:`terra.interface.SoftSoilContact` or ``RheologicalContact``); the symbols are those of the
+    module's table. Validated on construction.
+
+    Examples
+    --------
+    >>> import terra
+    >>> from terra.interface import SoftSoilContact
+    >>> contact = SoftSoilContact(terra.wheels.MER, None, damping=300.0, speed_floor=1e-3, exit_angle=0.0)
+    >>> bed = SingleWheelBed(terra.wheels.MER, terra.soils.get("dry_sand"), contact, load=60.0, torque=2.0,
+    ...                      duration=5.0, speed=0.05, ramp_time=2.0, drop_height=0.0, inertia=0.021)
+    >>> round(bed.mass, 4)  # the carried mass W / g on an Earth testbed
+    6.1162
+    >>> SingleWheelBed(terra.wheels.MER, bed.soil, contact, load=-5.0, torque=2.0, duration=5.0, speed=0.05,
+    ...                ramp_time=2.0, drop_height=0.0, inertia=0.021)
+    Traceback (most recent call last):
+    ...
+    ValueError: load = -5 N is outside the allowed range (0, inf)
+    """
 
     wheel: object
     soil: object
@@ -122,7 +142,26 @@ class SingleWheelBed:
 @dataclass(frozen=True)
 class SingleWheelResult:
     """A single-wheel run: ``t`` (n_t,), ``columns`` dict of arrays (n_t,) named as :data:`COLUMNS`, the
-    solver's ``status`` (0 finished, 1 stopped by an event, -1 failed) and ``message``."""
+    solver's ``status`` (0 finished, 1 stopped by an event, -1 failed) and ``message``.
+
+    Examples
+    --------
+    3000 N on one MER wheel in dry sand: the wheel sinks to its axle, the run stops with status 1 and keeps the
+    samples computed before:
+
+    >>> import numpy as np, terra
+    >>> from terra.interface import SoftSoilContact
+    >>> from terra.terrain import FlatSurface, Terrain
+    >>> soil = terra.soils.get("dry_sand")
+    >>> contact = SoftSoilContact(terra.wheels.MER, None, damping=300.0, speed_floor=1e-3, exit_angle=0.0)
+    >>> bed = SingleWheelBed(terra.wheels.MER, soil, contact, load=3000.0, torque=0.0, duration=0.5, speed=0.05,
+    ...                      ramp_time=0.2, drop_height=0.0, inertia=0.021)
+    >>> res = simulate(bed, Terrain(FlatSurface(0.0), soil), np.linspace(0.0, 0.5, 11))
+    >>> res
+    SingleWheelResult(n_t=6, status=1, message='stopped: the wheel sank to its axle (the soil cannot carry the load)')
+    >>> res.t.shape, sorted(res.columns) == sorted(COLUMNS), bool(res.columns["sinkage_m"][-1] > 0.05)
+    ((6,), True, True)
+    """
 
     t: object
     columns: dict
@@ -241,7 +280,20 @@ def _outputs(bed: SingleWheelBed, terrain, t, Y, pass_index: int) -> dict:
 
 
 def steady_block(columns: dict, t_end: float) -> dict:
-    """Time averages over the second before ``t_end``: sinkage_m, slip, drawbar_pull_N, rolling_resistance_N."""
+    """Time averages over the second before ``t_end``: sinkage_m, slip, drawbar_pull_N, rolling_resistance_N.
+
+    Examples
+    --------
+    Uniform samples of a sinkage growing linearly in time average to its value in the middle of the last second:
+
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 3.0, 301)
+    >>> columns = {"t_s": t, "sinkage_m": 0.01 * t, "slip": np.where(t < 2.0, 0.0, 0.2),
+    ...            "drawbar_pull_N": 5.0 + 0 * t, "rolling_resistance_N": 10.0 - t}
+    >>> block = steady_block(columns, 3.0)
+    >>> {key: round(value, 12) for key, value in block.items()}
+    {'sinkage_m': 0.025, 'slip': 0.2, 'drawbar_pull_N': 5.0, 'rolling_resistance_N': 7.5}
+    """
     import numpy as np
     last = (columns["t_s"] >= t_end - 1.0) & (columns["t_s"] <= t_end)
     return {key: float(np.mean(columns[key][last])) for key in ("sinkage_m", "slip", "drawbar_pull_N",
@@ -249,7 +301,29 @@ def steady_block(columns: dict, t_end: float) -> dict:
 
 
 def tpm_block(bed: SingleWheelBed, pressure) -> dict:
-    """The standalone TPM (terra.tpm) for the same wheel, soil, load and torque, same keys as steady_block."""
+    """The standalone TPM (terra.tpm) for the same wheel, soil, load and torque, same keys as steady_block.
+
+    ``pressure`` None is Bekker's pressure law; :func:`build` gives the rheological soil's quasi-static one.
+
+    Examples
+    --------
+    The dynamic testbed (60 N, 2 N m, 0.05 m/s on dry sand, 2 s) settles onto the standalone TPM's steady state:
+
+    >>> import numpy as np, terra
+    >>> from terra.interface import SoftSoilContact
+    >>> from terra.terrain import FlatSurface, Terrain
+    >>> soil = terra.soils.get("dry_sand")
+    >>> contact = SoftSoilContact(terra.wheels.MER, None, damping=300.0, speed_floor=1e-3, exit_angle=0.0)
+    >>> bed = SingleWheelBed(terra.wheels.MER, soil, contact, load=60.0, torque=2.0, duration=2.0, speed=0.05,
+    ...                      ramp_time=0.5, drop_height=0.0, inertia=0.021)
+    >>> tpm = tpm_block(bed, None)
+    >>> round(tpm["sinkage_m"], 4), round(tpm["slip"], 3)
+    (0.0141, 0.266)
+    >>> res = simulate(bed, Terrain(FlatSurface(0.0), soil), np.linspace(0.0, 2.0, 41))
+    >>> steady = steady_block(res.columns, 2.0)
+    >>> sorted(steady) == sorted(tpm), all(abs(steady[k] / tpm[k] - 1.0) < 1e-3 for k in tpm)
+    (True, True)
+    """
     import terra
     r = terra.tpm(bed.wheel, bed.soil, bed.load, bed.torque, pressure=pressure)
     return {"sinkage_m": float(r.sinkage), "slip": float(r.slip), "drawbar_pull_N": float(r.drawbar_pull),
@@ -257,7 +331,32 @@ def tpm_block(bed: SingleWheelBed, pressure) -> dict:
 
 
 def build(args):
-    """SingleWheelBed, terrain and the TPM's pressure law from the CLI arguments (raises ValueError on bad input)."""
+    """SingleWheelBed, terrain and the TPM's pressure law from the CLI arguments (raises ValueError on bad input).
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_arguments(parser)
+    >>> bed, terrain, pressure = build(parser.parse_args(["--out", "out_dir"]))
+    >>> bed.load, bed.torque, bed.speed, type(bed.contact).__name__, type(terrain).__name__, pressure
+    (60.0, 2.0, 0.05, 'SoftSoilContact', 'Terrain', None)
+
+    The rheological soil is fitted to Bekker's curve around the Bekker sinkage, so the quasi-static TPM with its
+    pressure law finds nearly the same sinkage; several passes need a rut along x (a deformable terrain):
+
+    >>> bed_r, _, pressure_r = build(parser.parse_args(["--out", "out_dir", "--model", "rheological"]))
+    >>> z_rheological, z_bekker = tpm_block(bed_r, pressure_r)["sinkage_m"], tpm_block(bed, None)["sinkage_m"]
+    >>> type(bed_r.contact).__name__, abs(z_rheological / z_bekker - 1.0) < 0.01
+    ('RheologicalContact', True)
+    >>> type(build(parser.parse_args(["--out", "out_dir", "--passes", "2"]))[1]).__name__
+    'DeformableTerrain'
+    >>> build(parser.parse_args(["--out", "out_dir", "--speed", "free"]))[0].speed is None
+    True
+    >>> build(parser.parse_args(["--out", "out_dir", "--speed", "fast"]))
+    Traceback (most recent call last):
+    ...
+    ValueError: --speed = 'fast' is not a number (m/s) or 'free'
+    """
     import terra
     from terra.interface import RheologicalContact, SoftSoilContact
     from terra.rheology import fit_to_bekker, quasi_static_pressure
