@@ -161,13 +161,13 @@ def rovers_section(ctx: dict):
     Parameters
     ----------
     ctx : dict
-        Report context; ``ctx["dynamic"]`` adds short dynamic runs of each scenario (minutes; off by default,
-        ``ctx["dynamic_duration"]`` s each).
+        Report context; ``ctx["dynamic"]`` adds the coupled simulations (a slope sweep and the lateral tilt
+        table of both rovers, about a minute; off unless set, ``rovermob validate`` sets it by default).
 
     Returns
     -------
     parts : list of str
-        HTML fragments (tables, one figure, the dynamic runs' table or a notice).
+        HTML fragments (tables, one figure, the dynamic runs' tables or a notice).
     data : dict
         Per rover (``mer``, ``rcle``): mass, static loads, flat-soil slip, sinkage and torque, ``slip_vs_slope``
         (slope in degrees -> slip, None beyond the gradeability), ``gradeability_deg``, tip-over angles.
@@ -215,9 +215,16 @@ def rovers_section(ctx: dict):
                                                                       for a, s in zip(SLOPES_DEG, slips)},
                      "gradeability_deg": grade, "tip_over_lateral_deg": math.degrees(tips["lateral"]),
                      "tip_over_longitudinal_deg": math.degrees(tips["longitudinal"])}
+    dynamic = _dynamic_runs(ctx, out) if ctx.get("dynamic") else None
     fig, axes = H.figure(1, 1, 6.4, 3.8)
     for name, col, style in (("mer", "tab:red", "o-"), ("rcle", "tab:blue", "s--")):
         axes[0, 0].plot(SLOPES_DEG, curves[name], style, color=col, ms=4, mfc="none", label=name.upper())
+        if dynamic is not None:
+            slope_runs = out["dynamic"]["slope"][name]
+            x = [r["slope_deg"] for r in slope_runs if r["climbed"]]
+            y = [r["climb_mean_slip"] for r in slope_runs if r["climbed"]]
+            axes[0, 0].plot(x, y, "x" if name == "mer" else "+", color=col, ms=9, mew=2,
+                            label=f"{name.upper()} dynamic climb")
     axes[0, 0].set_xlabel("slope alpha [deg]")
     axes[0, 0].set_ylabel("steady slip s [-]")
     axes[0, 0].grid(alpha=0.3)
@@ -238,39 +245,76 @@ def rovers_section(ctx: dict):
              H.table(["rover", "tip-over, lateral [deg]", "tip-over, longitudinal [deg]"], rows_tip,
                      "Quasi-static tip-over angles (support polygon and centre of mass of the rest pose)."),
              ]
-    if ctx.get("dynamic"):
-        parts += _dynamic_runs(ctx, out)
+    if dynamic is not None:
+        parts += dynamic
     else:
-        parts.append(H.notice("Dynamic rover runs (rovermob simulate flat/slope/driveaway/tilt) are not part of the "
-                              "default report: each costs minutes. Run `rovermob validate --dynamic` to include "
-                              "short runs of each scenario for both rovers."))
+        parts.append(H.notice("Dynamic rover runs (the slope sweep and the lateral tilt table of both rovers, about "
+                              "a minute) were left out (`rovermob validate --no-dynamic`)."))
     return parts, out
 
 
+#: slopes of the report's dynamic slope sweep, deg (dry sand: the quasi-static limit lies below 10 deg)
+DYNAMIC_SLOPES_DEG = (0.0, 2.5, 5.0, 7.5, 10.0)
+#: lateral tilt-table runs: start angle [deg] (a few degrees below the expected tip) and simulated time [s]
+DYNAMIC_TILT = {"mer": (34.0, 8.0), "rcle": (46.0, 6.0)}
+
+
 def _dynamic_runs(ctx: dict, out: dict):
-    """Short runs of the rover scenarios (flat, slope, driveaway, tilt) for both rovers."""
+    """The coupled simulations behind the quasi-static comparison: a slope sweep (rovers.sweep.slope_sweep) and the
+    lateral tilt table for both rovers. ``ctx``: ``dynamic_duration`` (s per slope run, default 10), ``executor``
+    and ``runner`` (passed to slope_sweep; default a process pool of ``workers`` processes)."""
     from rovers.config import ScenarioConfig
     from rovers.result import summary
     from rovers.simulation import simulate_scenario
+    from rovers.sweep import slope_sweep
 
     say = ctx.get("progress") or (lambda m: None)
-    duration = float(ctx.get("dynamic_duration", 3.0))
-    cases = [("flat", {}), ("slope", {"slope": math.radians(15.0)}), ("driveaway", {"slope": math.radians(20.0)}),
-             ("tilt", {"slope": math.radians(30.0), "tilt_rate": math.radians(5.0)})]
-    rows, dyn = [], {}
-    for scen, extra in cases:
-        for rover in ("mer", "rcle"):
-            say(f"validate: dynamic {scen} {rover} ({duration:g} s simulated)")
-            soil = "none" if scen == "tilt" else "dry_sand"
-            cfg = ScenarioConfig(rover=rover, scenario=scen, soil=soil, gravity=G_MARS, duration=duration, **extra)
-            s = summary(simulate_scenario(cfg))
-            dyn[f"{scen}/{rover}"] = s
-            rows.append([scen, rover, s.get("status"), s.get("distance_m"), s.get("mean_slip"),
-                         s.get("max_sinkage_m"), s.get("tip_over_angle_deg"), s.get("wall_time_s")])
+    duration = float(ctx.get("dynamic_duration", 10.0))
+    dyn = {"slope": {}, "tilt": {}}
+    rows_slope, rows_limit, rows_tilt = [], [], []
+    for rover in ("mer", "rcle"):
+        say(f"validate: dynamic slope sweep {rover} ({len(DYNAMIC_SLOPES_DEG)} runs of {duration:g} s)")
+        base = ScenarioConfig(rover=rover, scenario="slope", soil="dry_sand", gravity=G_MARS, duration=duration)
+        sweep = slope_sweep(base, np.radians(DYNAMIC_SLOPES_DEG), executor=ctx.get("executor"),
+                            workers=ctx.get("workers"), runner=ctx.get("runner"))
+        runs = []
+        for a, ok, s in zip(DYNAMIC_SLOPES_DEG, sweep.climbed, sweep.summaries):
+            slip = s.get("climb_mean_slip")
+            qs = out[rover]["slip_vs_slope"].get(f"{a:g}")
+            runs.append({"slope_deg": a, "status": s.get("status"), "climbed": bool(ok), "climb_mean_slip": slip,
+                         "quasi_static_slip": qs, "uphill_distance_m": s.get("uphill_distance_m"),
+                         "wall_time_s": s.get("wall_time_s")})
+            rows_slope.append([rover, a, s.get("status"), bool(ok), slip, qs, s.get("uphill_distance_m"),
+                               s.get("wall_time_s")])
+        high = None if sweep.highest_climbed is None else math.degrees(sweep.highest_climbed)
+        dyn["slope"][rover] = runs
+        dyn[f"highest_slope_climbed_deg/{rover}"] = high
+        rows_limit.append([rover, high, out[rover]["gradeability_deg"]])
+        start, t_tilt = DYNAMIC_TILT[rover]
+        say(f"validate: dynamic lateral tilt table {rover} ({t_tilt:g} s)")
+        cfg = ScenarioConfig(rover=rover, scenario="tilt", soil="none", gravity=G_MARS, duration=t_tilt,
+                             slope=math.radians(start), direction="lateral", tilt_rate=math.radians(2.0),
+                             friction=2.5)
+        s = summary(simulate_scenario(cfg))
+        dyn["tilt"][rover] = s
+        rows_tilt.append([rover, s.get("status"), s.get("tip_over_angle_deg"), s.get("tip_over_estimate_deg"),
+                          s.get("tip_over_polygon_deg"), out[rover]["tip_over_lateral_deg"]])
     out["dynamic"] = dyn
-    return [H.table(["scenario", "rover", "status", "distance [m]", "mean slip [-]", "max sinkage [m]",
-                     "tip-over angle [deg]", "wall time [s]"], rows,
-                    f"Dynamic runs of {duration:g} s (rovers.simulation.simulate_scenario).")]
+    return [H.paragraph("The coupled simulations (rovers.simulation: the 15-DOF mbs model, a terra contact with "
+                        "ruts under each wheel, PI drives): each slope run settles on level ground, ramps to "
+                        "0.05 m/s, tilts the ground to the slope in 2 s and climbs; 'climbed' means it completed "
+                        "and advanced uphill by at least a fifth of the commanded travel (rovers.sweep). Their "
+                        "climbing slips are the crosses in the figure above."),
+            H.table(["rover", "slope [deg]", "status", "climbed", "climb slip (dynamic) [-]",
+                     "quasi-static slip [-]", "uphill distance [m]", "wall time [s]"], rows_slope,
+                    f"Dynamic slope sweep on dry_sand, {duration:g} s per run."),
+            H.table(["rover", "highest slope climbed, dynamic [deg]", "quasi-static gradeability [deg]"],
+                    rows_limit, "The dynamic limit on the sweep's grid against the quasi-static estimate."),
+            H.table(["rover", "status", "simulated tip-over [deg]", "estimate, deformed pose [deg]",
+                     "contact polygon, deformed pose [deg]", "contact polygon, rest pose [deg]"], rows_tilt,
+                    "Lateral tilt table (rigid, mu 2.5, 2 deg/s): the simulated angle at which the stance is "
+                    "lost against the quasi-static estimates (MER: the first wheel lift of its suspension "
+                    "statics; RCL-E: the contact polygon).")]
 
 
 def derivation_summary(name: str, system, q):

@@ -31,10 +31,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``rovermob validate``."""
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     parser.add_argument("--folds", type=int, default=5, metavar="K", help="K-fold CV of the loop (default 5)")
-    parser.add_argument("--dynamic", action="store_true",
-                        help="also run short dynamic rover scenarios (minutes each; off by default)")
-    parser.add_argument("--dynamic-duration", type=float, default=3.0, metavar="S",
-                        help="simulated time of each dynamic rover run, s (default 3)")
+    parser.add_argument("--dynamic", action=argparse.BooleanOptionalAction, default=True,
+                        help="run the coupled rover simulations of section 5 (slope sweep and lateral tilt table "
+                             "of both rovers, about a minute; default on, --no-dynamic leaves them out)")
+    parser.add_argument("--dynamic-duration", type=float, default=10.0, metavar="S",
+                        help="simulated time of each dynamic slope run, s (default 10)")
     parser.add_argument("--only", metavar="KEYS", default=None,
                         help=f"comma-separated subset of sections ({', '.join(k for k, _, _ in SECTIONS)})")
 

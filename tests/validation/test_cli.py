@@ -97,24 +97,38 @@ def test_validate_rejects_unknown_section(tmp_path):
 
 
 def test_dynamic_runs_build_valid_scenario_configs(monkeypatch):
-    # the scenarios themselves cost minutes: check the wiring with a stand-in simulator, real ScenarioConfig
+    # the real runs take about a minute: check the wiring with stand-ins, real ScenarioConfigs
+    import concurrent.futures as cf
+    import math
+
     import rovers.simulation
     from validation import report_rovers
 
-    seen = []
+    seen, swept = [], []
 
     def fake_simulate(config, progress=None):
         seen.append(config)
         return config
 
+    def fake_runner(config, out_dir):         # slip grows with the slope; stuck beyond 6 deg
+        swept.append(config)
+        deg = math.degrees(config.slope)
+        return {"status": "completed" if deg < 6 else "immobile", "mean_slip": 0.2 + 0.05 * deg,
+                "climb_mean_slip": 0.2 + 0.05 * deg, "uphill_distance_m": 0.2 if deg < 6 else -0.1,
+                "climb_time_s": 6.0, "distance_m": 0.2}
+
     monkeypatch.setattr(rovers.simulation, "simulate_scenario", fake_simulate)
-    monkeypatch.setattr("rovers.result.summary", lambda cfg: {"status": "completed", "distance_m": 0.1,
-                                                              "wall_time_s": 1.0})
-    out = {}
-    parts = report_rovers._dynamic_runs({"dynamic_duration": 0.5}, out)
-    assert [(c.scenario, c.rover) for c in seen] == [(s, r) for s in ("flat", "slope", "driveaway", "tilt")
-                                                    for r in ("mer", "rcle")]
-    assert all(c.duration == 0.5 for c in seen) and len(out["dynamic"]) == 8 and "<table>" in parts[0]
+    monkeypatch.setattr("rovers.result.summary", lambda cfg: {"status": "tipped_over", "tip_over_angle_deg": 44.0})
+    out = {r: {"slip_vs_slope": {}, "gradeability_deg": 7.5, "tip_over_lateral_deg": 56.0} for r in ("mer", "rcle")}
+    with cf.ThreadPoolExecutor(2) as pool:
+        parts = report_rovers._dynamic_runs({"dynamic_duration": 9.0, "executor": pool, "runner": fake_runner}, out)
+    assert [(c.scenario, c.rover, c.direction) for c in seen] == [("tilt", "mer", "lateral"), ("tilt", "rcle", "lateral")]
+    assert sorted((c.rover, round(math.degrees(c.slope), 6)) for c in swept) == sorted(
+        (r, a) for r in ("mer", "rcle") for a in report_rovers.DYNAMIC_SLOPES_DEG)
+    assert all(c.duration == 9.0 and c.soil == "dry_sand" for c in swept)
+    assert out["dynamic"]["highest_slope_climbed_deg/mer"] == 5.0
+    assert [r["climbed"] for r in out["dynamic"]["slope"]["rcle"]] == [True, True, True, False, False]
+    assert len(parts) == 4 and all("<table>" in p for p in parts[1:])
 
 
 def test_loop_report_includes_the_plate_fit(tmp_path):
