@@ -452,8 +452,18 @@ def _events_in_step(events, g_old, t_old, t_new, y_new, dense, t_events):
     return t_stop
 
 
+class _NoSolver:
+    """Stands in for a solver whose construction failed (its first right-hand side raised)."""
+
+    nfev = njev = nlu = 0
+
+
 def _integrate(problem, t0, t1, y0, method, options, events, t_eval):
-    solver = _METHODS[method](problem, t0, y0, t1, **options)
+    try:  # the solver evaluates the right-hand side once when it is built: a failure there is a stop, too
+        solver = _METHODS[method](problem, t0, y0, t1, **options)
+    except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+        return ([t0], [y0.copy()], {e.name: [] for e in events}, -1,
+                f"stopped at t = {t0:.6g} s: {type(exc).__name__}: {exc}", _NoSolver())
     ts, ys, eval_i = [], [], 0
     if t_eval is None:
         ts.append(t0)

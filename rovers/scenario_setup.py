@@ -204,7 +204,7 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     ground = _ground(cfg, rover, (-1.0, travel + 1.5), surface)
     spec = RunSpec(rover=rover, q0=q0, u0=u0, duration=cfg.duration, ground=ground, drive=drive,
                    gravity=lambda t, g=rover.system.gravity.copy(): g, method="BDF", rtol=1e-3, atol=1e-5, max_step=0.02,
-                   chunk=1.0, immobile_window=0.0)
+                   chunk=1.0, immobile_window=0.0, landing=0.3)
     context = {"angle": angle}
     if cfg.scenario == "tilt":
         sign_w = (0, 2, 4) if direction == "lateral" else (0, 1)

@@ -16,7 +16,7 @@ State vector y = [q, u, x_I (6 PI integrators), ground states (6 x n_g)]. In eac
 Stop conditions (status of :class:`rovers.result.RoverResult`):
 ``tipped_over`` — the chassis tilts more than ``RunSpec.max_tilt`` from the table normal, or an uphill wheel
 carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last ``immobile_window`` seconds of driving the chassis advanced
-(along its heading; sliding back counts as negative) less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) the chassis slides downhill
+(along its heading; sliding back counts as negative) less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) every loaded wheel slides downhill
 faster than 2 cm/s on average over 0.5 s; ``left_terrain`` — the chassis leaves the terrain grid; ``failed`` — the integrator stopped.
 """
 from __future__ import annotations
@@ -35,7 +35,7 @@ __all__ = ["RunSpec", "RunOutput", "run", "simulate_scenario"]
 #: per-wheel outputs recorded from the right-hand side (names in Loads.outputs: f"{key}_{wheel}")
 WHEEL_OUTPUTS = ("slip", "sinkage", "normal_load", "drawbar_pull", "torque")
 SLIDE_WINDOW = 0.5  # s over which the tilt table's slide check averages the downhill speed
-SLIDE_SPEED = 0.02  # m/s: a chassis sliding downhill faster than this (mean over SLIDE_WINDOW) has slid
+SLIDE_SPEED = 0.02  # m/s: every loaded wheel sliding downhill faster than this (mean over SLIDE_WINDOW): slid
 
 
 @dataclass
@@ -63,7 +63,8 @@ class RunSpec:
         Integrators to retry a chunk with when ``method`` fails in it (default LSODA at rtol 1e-4).
     landing : float
         The first ``landing`` seconds (touch-down from zero sinkage) are integrated with ``fallback`` first
-        (default 0: since the contact forces are continuous, BDF lands 1.9x faster than LSODA did).
+        (the ground scenarios use 0.3 s: BDF's first steps from zero sinkage leave the rover hanging, with
+        about zero wheel load, for most of the first chunk).
     max_wall_time : float or None
         Wall-clock budget [s] of the whole run; beyond it the run stops with status ``failed`` (a stalled
         integrator) and keeps what it computed.
@@ -81,7 +82,7 @@ class RunSpec:
         Start of the driving phase [s]: the check looks only at windows that begin after it (not at the rover
         held while it settles).
     track_slide : bool
-        Stop with ``slid`` when the chassis slides downhill (tilt table), checked after ``slide_after`` s.
+        Stop with ``slid`` when every loaded wheel slides downhill (tilt table), checked after ``slide_after`` s.
 
     Examples
     --------
@@ -247,6 +248,14 @@ def _extra(spec: RunSpec):
     return names, np.concatenate(z0)
 
 
+def _wheels_xy(spec: RunSpec, system, q, u):
+    """Horizontal wheel-centre positions (6, 2) for the slide check (tilt table only; else None)."""
+    if not spec.track_slide:
+        return None
+    qp = np.zeros(system.n_p)
+    return system.point_state(q, u, qp, qp).position[spec.rover.wheel_point][:, :2].copy()
+
+
 def _check_stop(spec: RunSpec, res, history):
     """(status, message) when a stop condition holds at the end of a chunk, else None."""
     from mbs.quaternion import rotation_matrix
@@ -266,14 +275,20 @@ def _check_stop(spec: RunSpec, res, history):
             if loads[side].min() < 0.01 * max(loads.sum(), 1e-9) / 6:
                 return "tipped_over", f"uphill wheel lifted off at t = {t:.3f} s"
         if spec.track_slide and spec.uphill is not None and t > spec.slide_after + SLIDE_WINDOW:
-            # mean downhill speed over the last SLIDE_WINDOW s (not the instantaneous speed: a vibrating
-            # chassis whose braked wheels stick and slip in turn has not slid)
+            # the rover slides when every loaded wheel slides downhill: mean speed over the last SLIDE_WINDOW s
+            # (not the instantaneous speed: braked wheels stick and slip in turn; and not the chassis alone: a
+            # suspension folding over its braked rear wheels moves the chassis, but the rover has not slid)
             t_hist = np.array([h[0] for h in history])
             k = int(np.searchsorted(t_hist, t - SLIDE_WINDOW - 1e-9))
-            v_down = -float((y[:2] - history[k][1]) @ spec.uphill) / max(t - t_hist[k], 1e-9)
-            if v_down > SLIDE_SPEED:
-                return "slid", f"chassis slides downhill at {v_down:.3f} m/s (mean over {t - t_hist[k]:.2f} s), " \
-                               f"t = {t:.3f} s"
+            dt = max(t - t_hist[k], 1e-9)
+            v_down = -((history[-1][2] - history[k][2]) @ spec.uphill) / dt
+            loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS]) \
+                if "normal_load_FL" in res.outputs else np.ones(6)
+            loaded = loads > 0.01 * max(loads.sum(), 1e-9) / 6
+            slowest = float(v_down[loaded].min()) if loaded.any() else float(v_down.min())
+            if slowest > SLIDE_SPEED:
+                return "slid", (f"all loaded wheels slide downhill, the slowest at {slowest:.3f} m/s (mean over "
+                                f"{dt:.2f} s), t = {t:.3f} s")
         if spec.immobile_window > 0.0 and spec.command is not None and \
                 t >= spec.immobile_after + spec.immobile_window:
             t_hist = np.array([h[0] for h in history])
@@ -318,7 +333,7 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
     q, u = np.asarray(spec.q0, dtype=float), np.asarray(spec.u0, dtype=float)
     prescribed = spec.rover.prescribed()
     ts, ys, chunk_out, grav = [], [], [], []
-    history = [(0.0, q[:2].copy())]
+    history = [(0.0, q[:2].copy(), _wheels_xy(spec, sys0, q, u))]
     status, message, nfev = "completed", "reached the end of the run", 0
     start = last_report = time.perf_counter()
     t = 0.0
@@ -352,7 +367,7 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
         if system.floating:  # renormalise the attitude quaternion between chunks (mbs checks |e| = 1)
             q[3:7] /= np.linalg.norm(q[3:7])
         t = float(res.t[-1])
-        history.append((t, q[:2].copy()))
+        history.append((t, q[:2].copy(), _wheels_xy(spec, system, q, u)))
         stop = _check_stop(spec, res, history)
         if stop is not None:
             status, message = stop

@@ -54,6 +54,18 @@ def test_failing_loads_stop_with_status_and_keep_the_steps():
     assert 0.3 < r.t[-1] <= 0.5 and r.t.size > 3
 
 
+def test_loads_failing_at_the_very_first_evaluation_stop_with_status_and_the_initial_state():
+    # the solver evaluates the right-hand side when it is built: that failure is a stop too, not an exception
+    system = system_of("pendulum")
+
+    def loads(t, state):
+        raise FloatingPointError("wall-time budget exceeded")
+
+    r = mbs.simulate(system, (0.0, 1.0), [0.3], [0.0], loads=loads, method="BDF")
+    assert r.status == -1 and "wall-time budget exceeded" in r.message and "t = 0 s" in r.message
+    assert r.t.tolist() == [0.0] and r.y[:, 0].tolist() == [0.3, 0.0] and r.nfev == 0
+
+
 def test_non_finite_forces_stop_the_run():
     system = system_of("floating_box")
     F = np.full((1, 3), np.nan)

@@ -94,8 +94,9 @@ def test_slip_grows_with_slope(flat_run):
     ("lateral", 34.0),
     pytest.param("longitudinal", 24.0, marks=pytest.mark.xfail(
         reason="known gap: with stiffly braked wheels on the mu = 2.5 table MER's middle wheels lift at ~47 deg, "
-               "the suspension then drags the front wheels past their friction peak and MER slides at ~50 deg, "
-               "before the polygon tip (55 deg); the lift statics (33 deg, no tangential forces) do not predict it",
+               "the front wheels pass their friction peak at ~50 deg, the bogies fold and all loaded wheels slide "
+               "at ~51 deg, before the polygon tip (55 deg); the lift statics (33 deg, without the tangential "
+               "forces) do not predict it",
         strict=False)),
 ])
 def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg):
