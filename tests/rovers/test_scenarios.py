@@ -93,10 +93,11 @@ def test_slip_grows_with_slope(flat_run):
 @pytest.mark.parametrize("direction, start_deg", [
     ("lateral", 34.0),
     pytest.param("longitudinal", 24.0, marks=pytest.mark.xfail(
-        reason="known gap: with stiffly braked wheels on the mu = 2.5 table MER's middle wheels lift at ~47 deg, "
-               "the front wheels pass their friction peak at ~50 deg, the bogies fold and all loaded wheels slide "
-               "at ~51 deg, before the polygon tip (55 deg); the lift statics (33 deg, without the tangential "
-               "forces) do not predict it",
+        reason="known gap: MER (no bogie stops) folds at ~51 deg before the 55 deg polygon tip: once the middle "
+               "wheels lift (~47 deg) each bogie stands on its locked rear wheel alone, whose moment balance about "
+               "the bogie pivot caps F_x/F_z there at the lever ratio; the front wheels must carry the rest, pass "
+               "their friction peak at ~50 deg, and the bogies roll over their rear wheels (docs/rovers.md). The "
+               "polygon estimate leaves the tangential forces out",
         strict=False)),
 ])
 def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg):
