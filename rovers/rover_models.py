@@ -94,6 +94,55 @@ class RoverModel:
             return np.zeros(self.system.n_q), np.zeros(self.system.n_u)
         return self.module.initial_state(x, y, z)
 
+    def pressed_in_state(self, depths):
+        r"""(q0, u0): the rest pose lowered so that wheel k's lowest rim point lies ``depths[k]`` [m] below the
+        ground z = 0 (FL, FR, ML, MR, RL, RR), solving for chassis height, roll, pitch and the suspension angles.
+
+        Six wheel heights :math:`z_k(q) = r - d_k` for six unknowns (chassis z, roll, pitch and the three
+        suspension coordinates of either rover), by least squares from the rest pose (exact when it converges;
+        the residual is checked).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> mer = load_rover("mer", (0.0, 0.0, -3.71))
+        >>> d = np.array([0.020, 0.020, 0.022, 0.022, 0.018, 0.018])
+        >>> q0, u0 = mer.pressed_in_state(d)
+        >>> qp = np.zeros(mer.system.n_p)
+        >>> z = mer.system.point_state(q0, u0, qp, qp).position[mer.wheel_point][:, 2]
+        >>> bool(np.allclose(z, mer.radius - d, atol=1e-9)), bool(np.all(u0 == 0))
+        (True, True)
+        """
+        from scipy.optimize import least_squares
+
+        from mbs.quaternion import from_euler
+
+        depths = np.asarray(depths, dtype=float)
+        if depths.shape != (6,) or not np.all(np.isfinite(depths)) or np.any(depths < 0) or \
+                np.any(depths >= self.radius):
+            raise ValueError(f"wheel depths must be 6 values in [0, {self.radius:g}) m, got {depths.tolist()}")
+        q_rest, u_rest = self.rest_state()
+        names = self.system.q_names
+        joints = [k for k, n in enumerate(names) if n.startswith("q_") and n[2:] not in self.spin_joint]
+        qp = np.zeros(self.system.n_p)
+
+        def pose(x):
+            q = q_rest.copy()
+            q[2] = x[0]
+            q[3:7] = from_euler(x[1], x[2], 0.0)
+            q[joints] = x[3:]
+            return q
+
+        def residual(x):
+            z = self.system.point_state(pose(x), u_rest, qp, qp).position[self.wheel_point][:, 2]
+            return z - (self.radius - depths)
+
+        sol = least_squares(residual, np.zeros(3 + len(joints)), xtol=1e-14, ftol=1e-14, gtol=1e-14)
+        if np.max(np.abs(sol.fun)) > 1e-9:
+            raise ValueError(f"no pose puts the wheels at depths {depths.tolist()} m (residual "
+                             f"{np.max(np.abs(sol.fun)):.3g} m)")
+        return pose(sol.x), u_rest
+
     def with_gravity(self, gravity) -> "RoverModel":
         """The same rover under another gravity vector [m/s^2] (no re-derivation)."""
         from dataclasses import replace

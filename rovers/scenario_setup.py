@@ -7,7 +7,9 @@ table then only changes a number between chunks):
 .. math:: g_{slope} = g\,(-\sin\alpha, 0, -\cos\alpha), \qquad
           g_{lateral} = g\,(0, -\sin\alpha, -\cos\alpha)
 
-(the rover faces uphill on a slope; on the lateral tilt table its left side is raised).
+(the rover faces uphill on a slope; on the lateral tilt table its left side is raised). On soft soil the rover
+starts with each wheel pressed in to its static sinkage (:meth:`rovers.rover_models.RoverModel.pressed_in_state`),
+on rigid ground touching it (a 0.3 s LSODA touch-down).
 
 =============  =====================  ==================================================================
 scenario       ground                 what happens
@@ -202,9 +204,17 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     if cfg.scenario == "obstacle":
         surface = LeftSideBump(x_0=1.0, length=cfg.obstacle_length, height_m=cfg.obstacle_height)
     ground = _ground(cfg, rover, (-1.0, travel + 1.5), surface)
+    landing = 0.3
+    if cfg.scenario not in ("tilt", "hard-ground"):
+        # soft soil: start with each wheel pressed in to its static sinkage (a short, gentle touch-down; from zero
+        # sinkage BDF needs the LSODA landing and the rover drops 2 cm)
+        depths = _static_sinkages(cfg, rover, angle)
+        q0, u0 = rover.pressed_in_state(depths)
+        ground.presink = depths
+        landing = 0.0
     spec = RunSpec(rover=rover, q0=q0, u0=u0, duration=cfg.duration, ground=ground, drive=drive,
-                   gravity=lambda t, g=rover.system.gravity.copy(): g, method="BDF", rtol=1e-3, atol=1e-5, max_step=0.02,
-                   chunk=1.0, immobile_window=0.0, landing=0.3)
+                   gravity=lambda t, g=rover.system.gravity.copy(): g, method="BDF", rtol=1e-3, atol=1e-5,
+                   max_step=0.02, chunk=1.0, immobile_window=0.0, landing=landing)
     context = {"angle": angle}
     if cfg.scenario == "tilt":
         sign_w = (0, 2, 4) if direction == "lateral" else (0, 1)
@@ -238,6 +248,20 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     spec.immobile_after = context["settle"]
     spec.immobile_window = IMMOBILE_WINDOW if cfg.duration >= context["settle"] + IMMOBILE_WINDOW + 1.0 else 0.0
     return spec, context
+
+
+def _static_sinkages(cfg: ScenarioConfig, rover, angle: float) -> np.ndarray:
+    """Sinkage [m] of each wheel at rest: terra's steady state at zero slip under the static loads of the level
+    suspension statics (times cos(angle) on a slope), the start depths of the soft-soil scenarios."""
+    import terra
+
+    from rovers.statics import static_wheel_loads, statics_model
+
+    q_rest, _ = rover.rest_state()
+    loads = static_wheel_loads(statics_model(rover, q_rest, np.zeros(rover.system.n_p)), cfg.gravity)
+    wheel = terra.Wheel(rover.radius, rover.width)
+    state = terra.steady_state(wheel, terra.soils.get(cfg.soil), loads * math.cos(angle), np.zeros(6))
+    return np.asarray(state.sinkage, dtype=float)
 
 
 def _passive_swing(cfg: ScenarioConfig):

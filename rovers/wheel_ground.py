@@ -192,12 +192,25 @@ class SixWheelGround:
 
     def __init__(self, contact, terrain):
         self.contact, self.terrain = contact, terrain
+        #: start sinkage [m] of each wheel (FL..RR; 0: touching); a rheological soil starts at its quasi-static
+        #: state there
+        self.presink = np.zeros(6)
         self.n_states = int(contact.n_states)
         self.state_names = tuple(f"ground{k}_{w}" for w in WHEELS for k in range(self.n_states))
 
     def initial_state(self) -> np.ndarray:
-        """Fresh-soil states of the six wheels, shape (6 n_g,)."""
-        return np.tile(self.contact.initial_state(), 6)
+        """Soil states of the six wheels, shape (6 n_g,): fresh soil; for a rheological contact whose wheels start
+        pressed in (``presink``), the quasi-static state of Eq. (21) at that depth, p_dyn = p_qs(z), the soil a
+        wheel pressed in slowly leaves behind."""
+        states = np.tile(self.contact.initial_state(), (6, 1))
+        rheology = getattr(self.contact, "rheology", None)
+        if rheology is not None and np.any(self.presink > 0.0):
+            from terra.rheology import quasi_static_pressure
+
+            # p_dyn = max(p_qs(z), fresh state) per wheel
+            states[:, 0] = np.maximum(quasi_static_pressure(np.asarray(self.presink, dtype=float), rheology),
+                                      states[:, 0])
+        return states.ravel()
 
     def evaluate(self, t, position, velocity, rotation, angular_velocity, spin, z):
         """World-axes force and torque on each wheel centre (6, 3), state rates (6 n_g,), output arrays (6,).
