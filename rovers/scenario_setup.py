@@ -37,6 +37,7 @@ __all__ = ["setup", "finish", "gravity_vector", "LeftSideBump", "SETTLE_TIME", "
 
 SETTLE_TIME = 1.0  # s with the drives holding (speed 0) before the ramp
 RAMP_TIME = 1.0  # s from 0 to the commanded speed
+OBSTACLE_GAP = 0.05  # m from the front wheels' rims to the start of the obstacle scenario's bump
 IMMOBILE_WINDOW = 3.0  # s of driving over which an immobile rover is recognised (summary status "immobile")
 TILT_IN = 2.0  # s over which the slope scenario's ground tilts from level to the slope (while driving)
 
@@ -202,7 +203,9 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     travel = cfg.speed * cfg.duration
     surface = None
     if cfg.scenario == "obstacle":
-        surface = LeftSideBump(x_0=1.0, length=cfg.obstacle_length, height_m=cfg.obstacle_height)
+        # the bump starts OBSTACLE_GAP ahead of the front wheels' rims
+        surface = LeftSideBump(x_0=_front_rim_x(rover) + OBSTACLE_GAP, length=cfg.obstacle_length,
+                               height_m=cfg.obstacle_height)
     ground = _ground(cfg, rover, (-1.0, travel + 1.5), surface)
     landing = 0.3
     if cfg.scenario not in ("tilt", "hard-ground"):
@@ -248,6 +251,13 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     spec.immobile_after = context["settle"]
     spec.immobile_window = IMMOBILE_WINDOW if cfg.duration >= context["settle"] + IMMOBILE_WINDOW + 1.0 else 0.0
     return spec, context
+
+
+def _front_rim_x(rover) -> float:
+    """x [m] of the foremost rim point of the rover in its rest pose."""
+    q, u = rover.rest_state()
+    qp = np.zeros(rover.system.n_p)
+    return float(np.max(rover.system.point_state(q, u, qp, qp).position[rover.wheel_point][:, 0]) + rover.radius)
 
 
 def _static_sinkages(cfg: ScenarioConfig, rover, angle: float) -> np.ndarray:

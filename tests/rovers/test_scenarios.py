@@ -143,3 +143,16 @@ def test_slope_sweep_on_dry_sand_slip_grows_and_reports_the_highest_slope_climbe
     assert sweep.summaries[3]["status"] == "immobile"
     assert slips[0] < slips[1] < slips[2]
     assert sweep.highest_climbed in (pytest.approx(math.radians(3.0)), pytest.approx(math.radians(6.0)))
+
+
+def test_obstacle_under_the_left_wheels_rolls_the_chassis_within_the_geometric_bound():
+    """The bump starts 5 cm ahead of the front rims: in 12 s the front-left wheel climbs it. The chassis rolls
+    towards the right (left side up), by less than the bump over the track would tilt a rigid body, and the six
+    wheels stay on the ground (rocker-bogie with differential)."""
+    r = simulate_scenario(ScenarioConfig(scenario="obstacle", duration=12.0, obstacle_height=0.1, **BASE))
+    assert r.status == "completed", r.message
+    roll = np.degrees(r.series["roll"])
+    bound = math.degrees(math.asin(0.1 / (2 * 0.553)))        # H over the front track (rovers.md, PLACEHOLDER)
+    assert 1.0 < np.max(np.abs(roll)) < bound
+    assert np.max(roll) > 1.0                                   # left side up: positive roll about x forward
+    assert np.all(r.series["normal_load"][-20:] > 0.0)
