@@ -15,9 +15,11 @@ State vector y = [q, u, x_I (6 PI integrators), ground states (6 x n_g)]. In eac
 
 Stop conditions (status of :class:`rovers.result.RoverResult`):
 ``tipped_over`` — the chassis tilts more than ``RunSpec.max_tilt`` from the table normal, or an uphill wheel
-carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last ``immobile_window`` seconds of driving the chassis advanced
-(along its heading; sliding back counts as negative) less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) every loaded wheel slides downhill
-faster than 2 cm/s on average over 0.5 s; ``left_terrain`` — the chassis leaves the terrain grid; ``failed`` — the integrator stopped.
+carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last
+``immobile_window`` seconds of driving the chassis advanced (along its heading; sliding back counts as negative)
+less than ``immobile_fraction`` of the commanded travel; ``slid`` — (tilt table) every loaded wheel slides downhill
+faster than 2 cm/s on average over 0.5 s; ``left_terrain`` — the chassis leaves the terrain grid; ``failed`` — the
+integrator stopped.
 """
 from __future__ import annotations
 

@@ -114,20 +114,23 @@ def regularised_slip(v_x, omega, radius: float, speed_floor: float):
 
     .. math::
 
-        i = \operatorname{clip}\left(\frac{r\omega - v_x}{\max(|r\omega|, |v_x|, v_{floor})}, -1, 1\right),
+        i = \operatorname{sat}\left(\frac{r\omega - v_x}{\max(|r\omega|, |v_x|, v_{floor})}\right),
         \qquad
-        w = \frac{1}{2}\left(1 + \frac{v_x + r\omega}{\max(|v_x| + |r\omega|, v_{floor})}\right)
+        w_l = \frac{1}{2}\left(1 + \frac{v_x + r\omega}{\max(|v_x| + |r\omega|, v_{floor})}\right),
+        \qquad
+        w = 3 w_l^2 - 2 w_l^3
 
-    sat is the saturation to [-1, 1] with a C^1 corner of half-width delta = ``SLIP_CORNER``: sat(x) = x for
-    |x| <= 1 - delta, sign(x) for |x| >= 1 + delta, and x - sign(x)(|x| - 1 + delta)^2 / (4 delta) between (a hard
-    clip would put a kink in the forces where a spinning wheel's centre stops, v_x = 0, and stall a stiff
-    integrator there; the corner changes the slip only above 1 - delta). i is the slip of a wheel rolling forwards; the same wheel seen rolling backwards (x mirrored) has slip -i.
-    A wheel–soil law F(i) that is not odd in the slip (compaction resistance opposes the travel) is evaluated
-    for both and blended, F = w F(i) + (1 - w) F_mirror(-i). w is 1 where the centre and the rim both move
-    forwards, 0 where both move backwards, and varies continuously through the two quadrants where they move
-    in opposite directions (a wheel spinning forwards while the rover slides back downhill: no jump between the
-    two branches; the smoothing w(w_l) has zero slope at 0 and 1, so that the blend also has no kink where a
-    wheel's centre or rim speed changes sign, which would stall a stiff integrator) and through rest (w = 1/2 at rest: the forward and backward compaction resistances cancel,
+    sat is the saturation to [-1, 1] with a C^1 corner of half-width delta = ``SLIP_CORNER``: sat(x) = x for |x| <=
+    1 - delta, sign(x) for |x| >= 1 + delta, and x - sign(x)(|x| - 1 + delta)^2 / (4 delta) between (a hard clip
+    would put a kink in the forces where a spinning wheel's centre stops, v_x = 0, and stall a stiff integrator
+    there; the corner changes the slip only above 1 - delta). i is the slip of a wheel rolling forwards; the same
+    wheel seen rolling backwards (x mirrored) has slip -i. A wheel–soil law F(i) that is not odd in the slip
+    (compaction resistance opposes the travel) is evaluated for both and blended, F = w F(i) + (1 - w)
+    F_mirror(-i). w is 1 where the centre and the rim both move forwards, 0 where both move backwards, and varies
+    continuously through the two quadrants where they move in opposite directions (a wheel spinning forwards while
+    the rover slides back downhill: no jump between the two branches; the smoothing w(w_l) has zero slope at 0 and
+    1, so that the blend also has no kink where a wheel's centre or rim speed changes sign, which would stall a
+    stiff integrator) and through rest (w = 1/2 at rest: the forward and backward compaction resistances cancel,
     and what remains is the odd part of F(i) with i ~ slip velocity / v_floor, a regularised static friction).
     The blended force is therefore a continuous function of (v_x, r omega) everywhere.
 

@@ -248,7 +248,8 @@ class GroundContact:
         # reported slip: mirrored for a wheel rolling backwards (centre and rim both backwards, or a locked wheel
         # sliding back); a wheel spinning forwards while its centre slides back reports full slip, +1
         backwards = (weight < 0.5) & (geo["omega"] <= 0.0)
-        out = ContactOutputs(in_contact=geo["z"] > 0, slip=np.where(backwards, -slip, slip), slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
+        out = ContactOutputs(in_contact=geo["z"] > 0, slip=np.where(backwards, -slip, slip),
+                             slip_angle=beta, sinkage=np.maximum(geo["z"], 0.0),
                              contact_point=geo["point"], contact_frame=frame, normal_force=F_z,
                              longitudinal_force=F_x, lateral_force=F_y, spin_torque=M, **extra)
         return force, torque, sd, out
