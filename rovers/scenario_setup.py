@@ -260,15 +260,20 @@ def _front_rim_x(rover) -> float:
     return float(np.max(rover.system.point_state(q, u, qp, qp).position[rover.wheel_point][:, 0]) + rover.radius)
 
 
+def _level_static_loads(rover, g: float) -> np.ndarray:
+    """Wheel loads [N] (FL..RR) of the suspension statics in the rest pose on level ground (rovers.statics)."""
+    from rovers.statics import static_wheel_loads, statics_model
+
+    q_rest, _ = rover.rest_state()
+    return static_wheel_loads(statics_model(rover, q_rest, np.zeros(rover.system.n_p)), g)
+
+
 def _static_sinkages(cfg: ScenarioConfig, rover, angle: float) -> np.ndarray:
     """Sinkage [m] of each wheel at rest: terra's steady state at zero slip under the static loads of the level
     suspension statics (times cos(angle) on a slope), the start depths of the soft-soil scenarios."""
     import terra
 
-    from rovers.statics import static_wheel_loads, statics_model
-
-    q_rest, _ = rover.rest_state()
-    loads = static_wheel_loads(statics_model(rover, q_rest, np.zeros(rover.system.n_p)), cfg.gravity)
+    loads = _level_static_loads(rover, cfg.gravity)
     wheel = terra.Wheel(rover.radius, rover.width)
     state = terra.steady_state(wheel, terra.soils.get(cfg.soil), loads * math.cos(angle), np.zeros(6))
     return np.asarray(state.sinkage, dtype=float)
@@ -346,16 +351,11 @@ def finish(cfg: ScenarioConfig, spec, context, raw) -> RoverResult:
     True
     """
     from rovers.animation import animation_tracks
-    from rovers.statics import static_wheel_loads, statics_model
 
     rover = spec.rover
     series = _series(spec, raw)
     extra = {}
-    q_rest, _ = rover.rest_state()
-    if rover.fixed_base:
-        static = np.full(6, np.nan)
-    else:
-        static = static_wheel_loads(statics_model(rover, q_rest, np.zeros(rover.system.n_p)), cfg.gravity)
+    static = np.full(6, np.nan) if rover.fixed_base else _level_static_loads(rover, cfg.gravity)
     status, message = raw.status, raw.message
     if cfg.scenario == "passive-swing":
         E = series["kinetic_energy"] + series["potential_energy"]
