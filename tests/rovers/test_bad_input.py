@@ -44,3 +44,11 @@ def test_config_validation_names_quantity_and_value():
     assert parse_gravity("EARTH") == 9.81
     with pytest.raises(ValueError, match="gravity"):
         parse_gravity("-3")
+
+
+@pytest.mark.parametrize("depths", [[0.01] * 5, [0.01] * 5 + [-0.001], [0.01] * 5 + [0.2], [0.01] * 5 + [float("nan")]])
+def test_pressed_in_state_refuses_bad_wheel_depths(depths):
+    from rovers.rover_models import load_rover
+
+    with pytest.raises(ValueError, match=r"wheel depths must be 6 values in \[0, 0.13\) m"):
+        load_rover("mer", (0.0, 0.0, -3.71)).pressed_in_state(depths)
