@@ -270,11 +270,13 @@ def _check_stop(spec: RunSpec, res, history):
         tilt = math.acos(max(-1.0, min(1.0, R[2, 2])))
         if tilt > spec.max_tilt:
             return "tipped_over", f"chassis tilt {math.degrees(tilt):.1f} deg at t = {t:.3f} s"
-        if spec.uphill_wheels is not None and "normal_load_FL" in res.outputs:
-            loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS])
-            side = list(spec.uphill_wheels)
+        has_loads = "normal_load_FL" in res.outputs
+        loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS]) if has_loads else np.ones(6)
+        # a wheel carrying less than 1 % of the mean wheel load has lifted off
+        loaded = loads >= 0.01 * max(loads.sum(), 1e-9) / 6
+        if spec.uphill_wheels is not None and has_loads:
             # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds)
-            if loads[side].min() < 0.01 * max(loads.sum(), 1e-9) / 6:
+            if not loaded[list(spec.uphill_wheels)].all():
                 return "tipped_over", f"uphill wheel lifted off at t = {t:.3f} s"
         if spec.track_slide and spec.uphill is not None and t > spec.slide_after + SLIDE_WINDOW:
             # the rover slides when every loaded wheel slides downhill: mean speed over the last SLIDE_WINDOW s
@@ -284,9 +286,6 @@ def _check_stop(spec: RunSpec, res, history):
             k = int(np.searchsorted(t_hist, t - SLIDE_WINDOW - 1e-9))
             dt = max(t - t_hist[k], 1e-9)
             v_down = -((history[-1][2] - history[k][2]) @ spec.uphill) / dt
-            loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS]) \
-                if "normal_load_FL" in res.outputs else np.ones(6)
-            loaded = loads > 0.01 * max(loads.sum(), 1e-9) / 6
             slowest = float(v_down[loaded].min()) if loaded.any() else float(v_down.min())
             if slowest > SLIDE_SPEED:
                 return "slid", (f"all loaded wheels slide downhill, the slowest at {slowest:.3f} m/s (mean over "
