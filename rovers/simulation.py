@@ -84,7 +84,8 @@ class RunSpec:
         Start of the driving phase [s]: the check looks only at windows that begin after it (not at the rover
         held while it settles).
     track_slide : bool
-        Stop with ``slid`` when every loaded wheel slides downhill (tilt table), checked after ``slide_after`` s.
+        Stop with ``slid`` when every loaded wheel slides downhill (tilt table), checked after ``slide_after`` s (the
+        uphill-wheel lift-off too).
 
     Examples
     --------
@@ -274,8 +275,9 @@ def _check_stop(spec: RunSpec, res, history):
         loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS]) if has_loads else np.ones(6)
         # a wheel carrying less than 1 % of the mean wheel load has lifted off
         loaded = loads >= 0.01 * max(loads.sum(), 1e-9) / 6
-        if spec.uphill_wheels is not None and has_loads:
-            # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds)
+        if spec.uphill_wheels is not None and has_loads and t > spec.slide_after:
+            # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds); not
+            # during the touch-down (slide_after), when a lightly loaded uphill wheel may bounce off briefly
             if not loaded[list(spec.uphill_wheels)].all():
                 return "tipped_over", f"uphill wheel lifted off at t = {t:.3f} s"
         if spec.track_slide and spec.uphill is not None and t > spec.slide_after + SLIDE_WINDOW:
