@@ -75,7 +75,11 @@ class RunSpec:
     uphill : ndarray (2,) or None
         Unit uphill direction in the table plane (tilt scenario, slide detection).
     uphill_wheels : tuple of int or None
-        Wheels on the uphill side (tilt scenario): tip-over when one carries < 1 % of the mean wheel load.
+        Wheels on the uphill side (tilt scenario): tip-over when one carries < 1 % of the mean wheel load, or with
+        ``tip_when_all`` when all of them do.
+    tip_when_all : bool
+        Tip-over only once every uphill wheel has lifted (a longitudinal tilt, where a bogie's uphill wheel lifts
+        and the bogie stands on its other wheel long before the rover tips), not at the first one.
     ramp : callable ``t -> float``
         Factor on the drive command (0 while the rover settles, then up to 1).
     immobile_window, immobile_fraction : float
@@ -128,6 +132,7 @@ class RunSpec:
     max_tilt: float = math.radians(60.0)
     uphill: np.ndarray | None = None
     uphill_wheels: tuple | None = None
+    tip_when_all: bool = False
     ramp: object = None
     immobile_window: float = 0.0
     immobile_fraction: float = 0.1
@@ -278,8 +283,10 @@ def _check_stop(spec: RunSpec, res, history):
         if spec.uphill_wheels is not None and has_loads and t > spec.slide_after:
             # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds); not
             # during the touch-down (slide_after), when a lightly loaded uphill wheel may bounce off briefly
-            if not loaded[list(spec.uphill_wheels)].all():
-                return "tipped_over", f"uphill wheel lifted off at t = {t:.3f} s"
+            lifted = ~loaded[list(spec.uphill_wheels)]
+            if lifted.all() or (lifted.any() and not spec.tip_when_all):
+                which = "every uphill wheel" if lifted.all() else "an uphill wheel"
+                return "tipped_over", f"{which} lifted off at t = {t:.3f} s"
         if spec.track_slide and spec.uphill is not None and t > spec.slide_after + SLIDE_WINDOW:
             # the rover slides when every loaded wheel slides downhill: mean speed over the last SLIDE_WINDOW s
             # (not the instantaneous speed: braked wheels stick and slip in turn; and not the chassis alone: a
