@@ -39,7 +39,7 @@ from scipy import integrate
 from .quaternion import to_euler, rotation_matrix
 from .system import PointState, System, solve_spd
 
-__all__ = ["Loads", "State", "Event", "SimulationResult", "simulate", "constant", "rhs_function"]
+__all__ = ["Loads", "State", "Event", "SimulationResult", "JacobianCache", "simulate", "constant", "rhs_function"]
 
 _METHODS = {"DOP853": integrate.DOP853, "RK45": integrate.RK45, "RK23": integrate.RK23,
             "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
@@ -163,12 +163,15 @@ class SimulationResult:
         0 reached the end of ``t_span``; 1 a terminal event occurred; -1 integration failed (see message).
     message : str
     nfev, njev, nlu : int
-        Right-hand-side evaluations, Jacobian evaluations, LU decompositions.
+        Right-hand-side evaluations counted by the solver (its steps), Jacobian evaluations, LU decompositions.
     t_events : dict name -> ndarray
         Times at which each event occurred.
     outputs : dict name -> ndarray (n_t,)
         Named time series: base ``roll``, ``pitch``, ``yaw``, ``tilt`` (rad, floating base only),
         ``kinetic_energy``, ``potential_energy`` (J), ``<point>_x/_y/_z`` (m, world), plus ``Loads.outputs``.
+    n_rhs : int
+        Every right-hand-side evaluation: the solver's ``nfev`` plus the finite-difference Jacobian columns of the
+        stiff solvers and the evaluations for ``outputs`` (the measure of the cost of a run).
 
     Examples
     --------
@@ -193,6 +196,7 @@ class SimulationResult:
     nlu: int
     t_events: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
+    n_rhs: int = 0
 
     @property
     def success(self) -> bool:
@@ -246,6 +250,7 @@ class _Problem:
         self.non_finite: list[float] = []  # times at which the derivative was not finite
         self.bad_in_step = 0  # non-finite evaluations since the last accepted step
         self.max_steps = 200_000
+        self.n_eval = 0  # every evaluation (solver steps, Jacobian columns, outputs)
         if n_extra and loads is None:
             raise ValueError("extra states need a loads function returning Loads.extra_rate")
         # fixed base, no loads, no prescribed joints, no extra states, q = q_joint: u is dq/dt as it stands
@@ -260,6 +265,7 @@ class _Problem:
 
     def evaluate(self, t, y):
         """(dy/dt, Loads or None)."""
+        self.n_eval += 1
         s, ws = self.s, self.s._ws_rhs
         n_q = s.n_q
         q, u = y[:n_q], y[n_q: n_q + s.n_u]
@@ -314,6 +320,7 @@ class _Problem:
         """dy/dt of a fixed-base model without loads, prescribed joints or extra states (the common case of
         small teaching models): the same equations as :meth:`evaluate` with its branches resolved once."""
         s = self.s
+        self.n_eval += 1
         u = y[s.n_q:]
         s._ws_rhs.eom(y[: s.n_q].tolist(), _EMPTY_LIST, u.tolist())
         M, f = s._mass_and_forcing(s._ws_rhs, None, u, _EMPTY, _EMPTY)
@@ -325,6 +332,81 @@ class _Problem:
         if not math.isfinite(np.add.reduce(dy)):
             return self.evaluate(t, y)[0]  # the general path handles (and counts) the non-finite case
         return dy
+
+
+    def columns(self, t, Y):
+        """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian."""
+        out = np.empty(Y.shape)
+        for k in range(Y.shape[1]):
+            out[:, k] = self(t, Y[:, k])
+        return out
+
+
+class JacobianCache:
+    """The last finite-difference Jacobian of a stiff solver (BDF, Radau), handed on from one :func:`simulate`
+    call to the next.
+
+    A run integrated in chunks (:func:`rovers.simulation.run`) starts a new solver in each chunk; without the cache
+    each start computes a fresh Jacobian by finite differences (n + 1 right-hand sides). With it, a solver starts
+    from the Jacobian its predecessor computed last. The Jacobian only feeds the solver's Newton iteration: a
+    stale one costs at most a Newton convergence failure, after which the solver asks for (and gets) a fresh
+    one, so the accuracy of the solution is still set by ``rtol``, ``atol``. The finite differences are scipy's
+    (``num_jac``, the same as the solvers' own, step factors carried over as well).
+
+    Attributes
+    ----------
+    J : ndarray (n, n) or None
+        Last Jacobian computed; None before the first.
+    factor : ndarray (n,) or None
+        Step factors of the finite differences (scipy's ``num_jac``).
+    computed, reused : int
+        Jacobians computed by finite differences; solver starts that took ``J`` instead.
+
+    Examples
+    --------
+    The pendulum integrated with BDF in two pieces: the second start reuses the first piece's last Jacobian,
+    and the solution matches the run in one piece to the tolerance:
+
+    >>> import mbs.examples as ex
+    >>> system = ex.pendulum_system()
+    >>> cache = JacobianCache()
+    >>> a = simulate(system, (0.0, 0.5), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10, jacobian_cache=cache)
+    >>> b = simulate(system, (0.5, 1.0), a.y[:1, -1], a.y[1:, -1], method="BDF", rtol=1e-8, atol=1e-10,
+    ...              jacobian_cache=cache)
+    >>> whole = simulate(system, (0.0, 1.0), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10)
+    >>> cache.reused, cache.J.shape, bool(np.allclose(b.y[:, -1], whole.y[:, -1], atol=1e-6))
+    (1, (2, 2), True)
+    """
+
+    def __init__(self):
+        self.J = None
+        self.factor = None
+        self.computed = 0
+        self.reused = 0
+
+    def __repr__(self):
+        shape = None if self.J is None else self.J.shape
+        return f"JacobianCache(J.shape={shape}, computed={self.computed}, reused={self.reused})"
+
+    def function(self, problem, n: int, atol):
+        """The ``jac(t, y)`` for a new solver of ``problem`` (n states): its first call (the solver's start)
+        returns the cached J, every later call (a Newton failure) finite differences."""
+        from scipy.integrate._ivp.common import num_jac  # the solvers' own finite differences
+
+        start = [True]
+
+        def jac(t, y):
+            if start[0]:
+                start[0] = False
+                if self.J is not None and self.J.shape == (n, n):
+                    self.reused += 1
+                    return self.J
+            f = problem(t, y)
+            self.J, self.factor = num_jac(problem.columns, t, y, f, atol, self.factor)
+            self.computed += 1
+            return self.J
+
+        return jac
 
 
 def rhs_function(system: System, *, loads=None, prescribed=None, extra_names=()):
@@ -362,7 +444,7 @@ def _check_inputs(system, t_span, q0, u0, z0, extra_names, method, rtol, atol):
 
 def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(), prescribed=None,
              events=(), method="DOP853", rtol=1e-8, atol=1e-10, max_step=np.inf, t_eval=None,
-             first_step=None, outputs=True, max_steps=200_000) -> SimulationResult:
+             first_step=None, outputs=True, max_steps=200_000, jacobian_cache=None) -> SimulationResult:
     """Integrate the equations of motion over ``t_span``.
 
     Parameters
@@ -392,6 +474,9 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         Compute the named output time series.
     max_steps : int
         Stop with ``status = -1`` after this many accepted steps (guards against a stalled integration).
+    jacobian_cache : JacobianCache, optional
+        BDF and Radau start from the Jacobian cached there (a run integrated in pieces) and store theirs there;
+        ignored by the other methods.
 
     Returns
     -------
@@ -410,6 +495,8 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if first_step is not None:
         options["first_step"] = first_step
+    if jacobian_cache is not None and method in ("BDF", "Radau"):
+        options["jac"] = jacobian_cache.function(problem, y0.size, atol)
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     if not (isinstance(max_steps, int) and max_steps > 0):
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
@@ -423,7 +510,7 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     return SimulationResult(
         t=t_arr, y=y_arr, state_names=system.state_names + extra_names, status=status, message=message,
         nfev=int(solver.nfev), njev=int(getattr(solver, "njev", 0)), nlu=int(getattr(solver, "nlu", 0)),
-        t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out,
+        t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out, n_rhs=problem.n_eval,
     )
 
 

@@ -157,7 +157,9 @@ class RunOutput:
     status, message : str
         ``completed`` or the stop condition (module docstring) and what happened.
     wall_time : float
-        Wall-clock time of the run [s]; ``nfev`` the right-hand side evaluations.
+        Wall-clock time of the run [s]; ``nfev`` the right-hand side evaluations counted by the solvers (steps).
+    n_rhs : int
+        Every right-hand-side evaluation (steps, finite-difference Jacobian columns, output samples).
     gravity : ndarray (n_t, 3)
         Gravity [m/s^2] in force at each output time.
 
@@ -193,6 +195,7 @@ class RunOutput:
     wall_time: float
     nfev: int
     gravity: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    n_rhs: int = 0
 
 
 def _loads_function(spec: RunSpec):
@@ -335,16 +338,18 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
     >>> bool(np.ptp(E) < 1e-6 * raw.outputs["kinetic_energy"].max())
     True
     """
-    from mbs.simulate import simulate
+    from mbs.simulate import JacobianCache, simulate
 
     loads = _loads_function(spec)
+    # the stiff solver of each chunk starts from the last Jacobian of the one before (mbs.simulate.JacobianCache)
+    jacobian = JacobianCache()
     names, z = _extra(spec)
     sys0 = spec.rover.system
     q, u = np.asarray(spec.q0, dtype=float), np.asarray(spec.u0, dtype=float)
     prescribed = spec.rover.prescribed()
     ts, ys, chunk_out, grav = [], [], [], []
     history = [(0.0, q[:2].copy(), _wheels_xy(spec, sys0, q, u))]
-    status, message, nfev = "completed", "reached the end of the run", 0
+    status, message, nfev, n_rhs = "completed", "reached the end of the run", 0, 0
     start = last_report = time.perf_counter()
     t = 0.0
     while t < spec.duration - 1e-12:
@@ -359,8 +364,10 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
         for method, rtol, atol in tries:
             t_eval = np.linspace(t, t1, max(2, int(round((t1 - t) / spec.dt_out)) + 1))
             res = simulate(system, (t, t1), q, u, loads=loads, z0=z, extra_names=names, prescribed=prescribed,
-                           method=method, rtol=rtol, atol=atol, max_step=spec.max_step, t_eval=t_eval)
+                           method=method, rtol=rtol, atol=atol, max_step=spec.max_step, t_eval=t_eval,
+                           jacobian_cache=jacobian)
             nfev += res.nfev
+            n_rhs += res.n_rhs
             if res.status >= 0:
                 break  # else: retry the chunk with the next (more robust) integrator
         first = 0 if not ts else 1  # chunks share their boundary sample
@@ -398,7 +405,8 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
     # a key missing from a chunk (e.g. a chunk that failed before any output) is NaN there
     out_all = {k: np.concatenate([chunk.get(k, np.full(n, np.nan)) for chunk, n in chunk_out]) for k in keys}
     g_all = np.concatenate(grav) if grav else np.zeros((0, 3))
-    return RunOutput(t_all, y_all, sys0.state_names + names, out_all, status, message, wall, nfev, g_all)
+    return RunOutput(t_all, y_all, sys0.state_names + names, out_all, status, message, wall, nfev, g_all,
+                     n_rhs)
 
 
 def simulate_scenario(config, progress=None):
