@@ -220,12 +220,15 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
                    max_step=0.02, chunk=1.0, immobile_window=0.0, landing=landing)
     context = {"angle": angle}
     if cfg.scenario == "tilt":
-        sign_w = (0, 2, 4) if direction == "lateral" else (0, 1)
+        # uphill wheels: the raised side (lateral), or all but the downhill rear pair (longitudinal: the rover tips
+        # only once they have all lifted; a bogie's uphill wheel lifts long before)
+        sign_w = (0, 2, 4) if direction == "lateral" else (0, 1, 2, 3)
         # braked wheels: a stiff hold of each wheel's spin angle (non-backdrivable gearmotors)
         spec.command = DriveCommand("speed", (0.0,) * 6)
         spec.drive = MER_BRAKE
         spec.uphill = np.array([0.0, 1.0]) if direction == "lateral" else np.array([1.0, 0.0])
         spec.uphill_wheels = sign_w
+        spec.tip_when_all = direction == "longitudinal"
         spec.track_slide = True
         spec.max_tilt = angle + math.radians(25.0)
         # 1 s at the start angle to land and settle, then the table rises at tilt_rate
@@ -388,15 +391,26 @@ def finish(cfg: ScenarioConfig, spec, context, raw) -> RoverResult:
 
 
 def _tilt_summary(cfg, spec, context, raw, series) -> dict:
-    """Simulated tip-over angle and the quasi-static estimate from the deformed pose 1 s into the run.
+    """Simulated stability limit and the quasi-static estimates from the deformed pose 1 s into the run.
 
-    The estimate is the smaller of the contact-polygon tip angle (:func:`rovers.statics.tip_over_angle`) and the
-    angle at which the statics of the suspension lift the first wheel (:func:`rovers.statics.first_lift_angle`),
-    both in the pose the rover has settled into on the table (1 s after the start, at the start angle). The lift
-    statics leave out the tangential contact forces, exact only when every pivot axis is parallel to them (MER on
-    a lateral tilt); otherwise (MER longitudinal, RCL-E with its rear bogie about x) the lift angle is reported as
-    ``first_lift_estimate_deg`` only and the polygon angle is the estimate.
+    Three quasi-static angles, all in the pose the rover has settled into on the table (1 s after the start, at
+    the start angle):
+
+    - ``tip_over_polygon_deg``: the contact-polygon tip angle (:func:`rovers.statics.tip_over_angle`);
+    - ``first_lift_estimate_deg``: the angle at which the statics of the suspension lift the first wheel
+      (:func:`rovers.statics.first_lift_angle`). They leave out the tangential contact forces and are exact only
+      when every pivot axis is parallel to them (MER on a lateral tilt, ``first_lift_exact``); on a rocker-bogie
+      the differential then folds;
+    - ``friction_stance_deg``: the largest angle at which any contact forces within the table friction and brake
+      torques within the brake limit hold the rover (:func:`rovers.stance.friction_stance_angle`, on the wheels
+      loaded in that pose, scanned up from the table angle there), an upper bound on the angle it can stand at.
+
+    ``stability_estimate_deg`` is the smallest of the polygon angle, the exact lift angle and the friction stance
+    angle, ``stability_estimate_mode`` names which; ``tip_over_estimate_deg`` the smaller of the first two (the
+    tip-over alone). ``stance_lost_angle_deg`` is the table angle at which the run stopped ``tipped_over`` or
+    ``slid`` (None otherwise), ``tip_over_angle_deg`` the same for ``tipped_over`` only.
     """
+    from rovers.stance import friction_stance_angle, stance_matrices
     from rovers.statics import centre_of_mass, first_lift_angle, statics_model, tip_over_angle
 
     rover = spec.rover
@@ -426,5 +440,19 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
     exact = all(abs(abs(np.dot(term[2], tangential)) - np.linalg.norm(term[2])) < 1e-6
                 for row in model.balances for term in row.terms)
     out["first_lift_exact"] = bool(exact)
-    out["tip_over_estimate_deg"] = math.degrees(min(polygon, lift) if exact else polygon)
+    tip = min(polygon, lift) if exact else polygon
+    out["tip_over_estimate_deg"] = math.degrees(tip)
+    loads = np.array([raw.outputs[f"normal_load_{w}"][k] for w in WHEELS]) if raw.t.size else np.ones(6)
+    # the wheels on the table in that pose (a bogie's uphill wheel may have lifted on landing)
+    on_table = np.flatnonzero(loads >= 0.01 * max(loads.sum(), 1e-9) / 6)
+    friction = friction_stance_angle(stance_matrices(rover, q, qp, contacts=on_table), cfg.gravity, -spec.uphill,
+                                     cfg.friction, spec.drive.max_torque, start=_table_angle(cfg, raw.t[k]))
+    out["friction_stance_deg"] = math.degrees(friction)
+    modes = {"contact polygon": polygon, "first wheel lift": lift if exact else math.inf, "friction": friction}
+    # the first of polygon, lift, friction within 0.05 deg of the smallest (the friction bound meets the polygon
+    # angle when friction does not bind)
+    mode = next(name for name, a in modes.items() if a <= min(modes.values()) + math.radians(0.05))
+    out["stability_estimate_deg"] = math.degrees(modes[mode])
+    out["stability_estimate_mode"] = mode
+    out["stance_lost_angle_deg"] = math.degrees(angle_end) if raw.status in ("tipped_over", "slid") else None
     return out

@@ -90,23 +90,22 @@ def test_slip_grows_with_slope(flat_run):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("direction, start_deg", [
-    ("lateral", 34.0),
-    pytest.param("longitudinal", 24.0, marks=pytest.mark.xfail(
-        reason="known gap: MER (no bogie stops) folds at ~51 deg before the 55 deg polygon tip: once the middle "
-               "wheels lift (~47 deg) each bogie stands on its locked rear wheel alone, whose moment balance about "
-               "the bogie pivot caps F_x/F_z there at the lever ratio; the front wheels must carry the rest, pass "
-               "their friction peak at ~50 deg, and the bogies roll over their rear wheels (docs/rovers.md). The "
-               "polygon estimate leaves the tangential forces out",
-        strict=False)),
+@pytest.mark.parametrize("direction, start_deg, duration, status, mode", [
+    # the differential folds when the first uphill wheel lifts (statics exact: every pivot axis along y)
+    ("lateral", 34.0, 10.0, "tipped_over", "first wheel lift"),
+    # the middle wheels lift at ~47 deg, each bogie then stands on its rear wheel alone and the front wheels run
+    # out of friction: the stance is friction-limited below the 55 deg polygon angle (docs/rovers.md)
+    ("longitudinal", 44.0, 7.0, "slid", "friction"),
 ])
-def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg):
-    """Estimate: the smaller of the contact-polygon angle and the statics' first wheel lift (deformed pose)."""
-    r = simulate_scenario(ScenarioConfig(scenario="tilt", duration=10.0, slope=math.radians(start_deg),
+def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg, duration, status, mode):
+    """Estimate: the smallest of the contact-polygon angle, the exact first-lift angle and the friction stance
+    angle (no admissible contact forces beyond it), all in the deformed pose 1 s into the run."""
+    r = simulate_scenario(ScenarioConfig(scenario="tilt", duration=duration, slope=math.radians(start_deg),
                                          direction=direction, tilt_rate=math.radians(2.0), friction=2.5, **BASE))
-    assert r.status == "tipped_over", r.message
-    assert abs(r.extra["tip_over_angle_deg"] - r.extra["tip_over_estimate_deg"]) < 3.0
-    assert r.extra["tip_over_estimate_deg"] <= r.extra["tip_over_polygon_deg"]
+    assert r.status == status, r.message
+    assert r.extra["stability_estimate_mode"] == mode
+    assert abs(r.extra["stance_lost_angle_deg"] - r.extra["stability_estimate_deg"]) < 3.0
+    assert r.extra["stability_estimate_deg"] <= r.extra["tip_over_polygon_deg"]
 
 
 def test_rcle_settles_on_its_three_bogie_statics():
@@ -124,6 +123,10 @@ def test_rcle_lateral_tilt_agrees_with_contact_polygon():
     assert r.status == "tipped_over", r.message
     assert r.extra["first_lift_exact"] is False
     assert abs(r.extra["tip_over_angle_deg"] - r.extra["tip_over_polygon_deg"]) < 3.0
+    # friction does not bind first: the friction stance bound sits at the polygon angle
+    assert r.extra["stability_estimate_mode"] == "contact polygon"
+    assert abs(r.extra["stance_lost_angle_deg"] - r.extra["stability_estimate_deg"]) < 3.0
+    assert r.extra["friction_stance_deg"] >= r.extra["tip_over_polygon_deg"] - 0.5
 
 
 @pytest.mark.slow
