@@ -236,6 +236,15 @@ class _RhsFailure(RuntimeError):
     pass
 
 
+@dataclass(frozen=True)
+class _PointJacobians:
+    """A copy of the point-Jacobian buffers of a workspace (what ``System._load_forces`` reads)."""
+
+    P_J: np.ndarray
+    P_Jw: np.ndarray
+    P_C: np.ndarray
+
+
 class _Problem:
     """The right-hand side dy/dt = F(t, y) of a system with loads, prescribed motion and extra states."""
 
@@ -265,8 +274,13 @@ class _Problem:
 
     def evaluate(self, t, y):
         """(dy/dt, Loads or None)."""
-        self.n_eval += 1
-        s, ws = self.s, self.s._ws_rhs
+        kin = self._kinematics(t, y, self.s._ws_rhs)
+        L = None if self.loads is None else self.loads(t, kin[0])
+        return self._finish(t, kin, L, self.s._ws_rhs), L
+
+    def _kinematics(self, t, y, ws):
+        """(State, R, lists for the generated code) at (t, y); fills the points buffer of ``ws``."""
+        s = self.s
         n_q = s.n_q
         q, u = y[:n_q], y[n_q: n_q + s.n_u]
         qp, up, ap = self.motion(t)
@@ -276,17 +290,23 @@ class _Problem:
             qj, R = q, None
         qjl, qpl = qj.tolist(), qp.tolist()
         u_ext = np.concatenate((u, up)) if s.n_p else u
-        L = None
-        if self.loads is not None:
-            points = None
-            if s.n_points:
-                ws.points(qjl, qpl)
-                points = s._points_world(ws, q, R, u_ext)
-            L = self.loads(t, State(t, q, u, y[n_q + s.n_u:], points, qp, up))
+        points = None
+        if self.loads is not None and s.n_points:
+            ws.points(qjl, qpl)
+            points = s._points_world(ws, q, R, u_ext)
+        return State(t, q, u, y[n_q + s.n_u:], points, qp, up), R, ap, qjl, qpl, u_ext
+
+    def _finish(self, t, kin, L, point_jacobians):
+        """dy/dt from the kinematics ``kin`` and the loads L (``point_jacobians``: the points buffer the loads'
+        point forces act through: the workspace itself, or a copy for a batch)."""
+        self.n_eval += 1
+        s, ws = self.s, self.s._ws_rhs
+        state, R, ap, qjl, qpl, u_ext = kin
+        q, u, up = state.q, state.u, state.up
         ws.eom(qjl, qpl, u_ext.tolist())
         M, f = s._mass_and_forcing(ws, R, u, up, ap)
         if L is not None and (L.point_force is not None or L.point_torque is not None or L.joint_torque):
-            f = f + s._load_forces(ws, R, L.point_force, L.point_torque, L.joint_torque)
+            f = f + s._load_forces(point_jacobians, R, L.point_force, L.point_torque, L.joint_torque)
         try:
             udot = solve_spd(M, f)
         except np.linalg.LinAlgError as exc:
@@ -309,7 +329,7 @@ class _Problem:
                 raise _RhsFailure(f"non-finite state derivative in {self.bad_in_step} evaluations in a row, "
                                   f"first at t = {self.non_finite[-self.bad_in_step]:.6g} s")
             dy = np.nan_to_num(dy, nan=_HUGE, posinf=_HUGE, neginf=-_HUGE)
-        return dy, L
+        return dy
 
     def __call__(self, t, y):
         if self._lean:
@@ -335,10 +355,25 @@ class _Problem:
 
 
     def columns(self, t, Y):
-        """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian."""
+        """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian.
+
+        With a batched ``loads.many(t, states) -> list of Loads`` the loads of all m columns come from one call
+        (the mechanics stays per column); else column by column."""
         out = np.empty(Y.shape)
+        many = getattr(self.loads, "many", None)
+        if many is None or self._lean or not self.s.n_points:
+            for k in range(Y.shape[1]):
+                out[:, k] = self(t, Y[:, k])
+            return out
+        ws = self.s._ws_rhs
+        kins, jacobians = [], []
         for k in range(Y.shape[1]):
-            out[:, k] = self(t, Y[:, k])
+            kins.append(self._kinematics(t, Y[:, k], ws))
+            # the point Jacobians of this column, for its point loads after the batch (the buffer is reused)
+            jacobians.append(_PointJacobians(ws.P_J.copy(), ws.P_Jw.copy(), ws.P_C.copy()))
+        loads = many(t, [kin[0] for kin in kins])
+        for k, (kin, L) in enumerate(zip(kins, loads)):
+            out[:, k] = self._finish(t, kin, L, jacobians[k])
         return out
 
 

@@ -199,7 +199,13 @@ class RunOutput:
 
 
 def _loads_function(spec: RunSpec):
-    """The ``loads(t, state) -> mbs.Loads`` callback coupling ground and drives."""
+    """The ``loads(t, state) -> mbs.Loads`` callback coupling ground and drives.
+
+    It carries the batched form ``loads.many(t, states) -> list of Loads`` that :mod:`mbs.simulate` uses for
+    the finite-difference columns of a Jacobian: the six wheels of all m columns go through the contact model
+    in one call of 6 m wheels (each wheel's contact depends only on its own kinematics and soil state, so the
+    forces are those of m single calls); the outputs, which no Jacobian reads, are left out there.
+    """
     from mbs.simulate import Loads
 
     rover, ground, command, drive, ramp = spec.rover, spec.ground, spec.command, spec.drive, spec.ramp
@@ -208,28 +214,27 @@ def _loads_function(spec: RunSpec):
     n_g = 0 if ground is None else ground.n_states
     commanded = None if command is None else np.asarray(command.values, dtype=float)
     deadline = [None if spec.max_wall_time is None else time.perf_counter() + spec.max_wall_time]
+    keys = ("slip", "sinkage", "normal_load", "drawbar_pull")
+    names = [f"{key}_{w}" for key in keys for w in WHEELS]
+    torque_names = [f"torque_{w}" for w in WHEELS]
 
-    def loads(t, state):
+    def check(t, positions):
         if deadline[0] is not None and time.perf_counter() > deadline[0]:
             raise FloatingPointError(f"wall-time budget of {spec.max_wall_time:g} s exceeded at t = {t:.6g} s "
                                      "(the integrator stalled)")
+        if not np.all(np.isfinite(positions)):
+            raise FloatingPointError(f"non-finite wheel position at t = {t:.6g} s")
+
+    def assemble(t, state, contact, with_outputs):
+        """Loads of one state from its six wheels' contact (F, T, zdot, out) or None (no ground)."""
         u, z = state.u, state.z
         omega = u[su]
-        outputs = {}
         force = torque_pt = None
-        rates = []
-        if ground is not None:
-            p = state.points
-            if not np.all(np.isfinite(p.position[wp])):
-                raise FloatingPointError(f"non-finite wheel position at t = {t:.6g} s")
-            F, T, zdot, out = ground.evaluate(t, p.position[wp], p.velocity[wp], p.rotation[wp],
-                                              p.angular_velocity[wp], omega, z[6:6 + 6 * n_g])
+        if contact is not None:
+            F, T, zdot, out = contact
             force = np.zeros((n_pts, 3))
             torque_pt = np.zeros((n_pts, 3))
             force[wp], torque_pt[wp] = F, T
-            for key in ("slip", "sinkage", "normal_load", "drawbar_pull"):
-                for i, w in enumerate(WHEELS):
-                    outputs[f"{key}_{w}"] = out[key][i]
             v_fwd = out["forward_speed"]
         else:
             zdot = np.zeros(0)
@@ -237,16 +242,45 @@ def _loads_function(spec: RunSpec):
         if command is not None:
             values = commanded if ramp is None else ramp(t) * commanded
             T_m, x_dot = command_torques(drive, command.mode, values, omega, z[:6], v_fwd, rover.radius)
-            joint_torque = {j: float(T_m[i]) for i, j in enumerate(joints)}
+            joint_torque = dict(zip(joints, T_m.tolist()))
         else:
             T_m, x_dot, joint_torque = np.zeros(6), np.zeros(6), None
-        for i, w in enumerate(WHEELS):
-            outputs[f"torque_{w}"] = T_m[i]
-        rates = np.concatenate((x_dot, zdot))
-        return Loads(point_force=force, point_torque=torque_pt, joint_torque=joint_torque, extra_rate=rates,
-                     outputs=outputs)
+        outputs = None
+        if with_outputs:
+            outputs = dict(zip(torque_names, T_m.tolist()))
+            if contact is not None:
+                outputs.update(zip(names, np.concatenate([out[key] for key in keys]).tolist()))
+        return Loads(point_force=force, point_torque=torque_pt, joint_torque=joint_torque,
+                     extra_rate=np.concatenate((x_dot, zdot)), outputs=outputs)
+
+    def loads(t, state):
+        contact = None
+        if ground is not None:
+            p = state.points
+            check(t, p.position[wp])
+            contact = ground.evaluate(t, p.position[wp], p.velocity[wp], p.rotation[wp], p.angular_velocity[wp],
+                                      state.u[su], state.z[6:6 + 6 * n_g])
+        elif deadline[0] is not None:
+            check(t, np.zeros(0))
+        return assemble(t, state, contact, True)
+
+    def many(t, states):
+        if ground is None:
+            return [loads(t, state) for state in states]
+        m = len(states)
+        P, V, C, W = (np.concatenate([getattr(st.points, name)[wp] for st in states])
+                      for name in ("position", "velocity", "rotation", "angular_velocity"))
+        check(t, P)
+        F, T, zdot, out = ground.evaluate(t, P, V, C, W, None,
+                                          np.concatenate([st.z[6:6 + 6 * n_g] for st in states]))
+        v_fwd = out["forward_speed"]
+        n_z = 6 * n_g
+        return [assemble(t, st, (F[6 * k:6 * k + 6], T[6 * k:6 * k + 6], zdot[n_z * k:n_z * (k + 1)],
+                                 {"forward_speed": v_fwd[6 * k:6 * k + 6]}), False)
+                for k, st in enumerate(states)]
 
     loads.deadline = deadline
+    loads.many = many
     return loads
 
 

@@ -213,11 +213,13 @@ class SixWheelGround:
         return states.ravel()
 
     def evaluate(self, t, position, velocity, rotation, angular_velocity, spin, z):
-        """World-axes force and torque on each wheel centre (6, 3), state rates (6 n_g,), output arrays (6,).
+        """World-axes force and torque on each wheel centre (k, 3), state rates (k n_g,), output arrays (k,).
 
+        k = 6 for the rover; a multiple of 6 evaluates several rover states at once (the finite-difference
+        columns of a Jacobian, :func:`rovers.simulation.run`): the wheels are independent of one another.
         ``spin`` (the spin joint rates) is not needed: terra reads the spin from the angular velocity.
         """
-        states = np.asarray(z, dtype=float).reshape(6, self.n_states)
+        states = np.asarray(z, dtype=float).reshape(len(position), self.n_states)
         f, m, sd, out = self.contact.evaluate_many(t, position, rotation, velocity, angular_velocity, states,
                                                    self.terrain)
         # wheel frame -> world: F_world = R F_C (terra returned R^T F_world)

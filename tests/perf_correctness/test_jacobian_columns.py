@@ -1,0 +1,96 @@
+"""The speed-ups of the stiff rover runs change no result: the batched finite-difference columns of a Jacobian
+equal column-by-column evaluations, and a Jacobian carried from one chunk to the next leaves the solution at the
+solver's tolerance."""
+import numpy as np
+import pytest
+
+from mbs.simulate import JacobianCache, Loads, rhs_function, simulate
+import mbs.examples as ex
+from rovers.config import ScenarioConfig
+from rovers.scenario_setup import setup
+from rovers.simulation import _extra, _loads_function, run
+
+
+@pytest.fixture(scope="module")
+def driving_mer():
+    """The MER flat scenario on dry sand with the rheological soil, run to t = 2.5 s (driving at full speed)."""
+    cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=2.5, rheology=True)
+    spec, _ = setup(cfg)
+    raw = run(spec)
+    assert raw.status == "completed"
+    return spec, raw
+
+
+def _problem(spec):
+    loads = _loads_function(spec)
+    names, _ = _extra(spec)
+    return rhs_function(spec.rover.system, loads=loads, prescribed=spec.rover.prescribed(), extra_names=names)
+
+
+def test_batched_columns_equal_single_evaluations(driving_mer):
+    spec, raw = driving_mer
+    problem = _problem(spec)
+    t, y = float(raw.t[-1]), raw.y[:, -1]
+    rng = np.random.default_rng(5)
+    # the columns num_jac builds (one state perturbed each), plus states with every component perturbed
+    h = 1e-7 * np.maximum(np.abs(y), 1e-3)
+    Y = np.column_stack([y[:, None] + np.diag(h), y[:, None] * (1.0 + 1e-3 * rng.standard_normal((y.size, 3)))])
+    batched = problem.columns(t, Y)
+    single = np.column_stack([problem(t, Y[:, k].copy()) for k in range(Y.shape[1])])
+    scale = np.abs(single).max(axis=1, keepdims=True) + 1e-12
+    assert np.all(np.abs(batched - single) <= 1e-10 * scale)
+    # the batch really went through the many-wheel call, and every column was counted
+    assert problem.n_eval == 2 * Y.shape[1]
+
+
+def test_batched_columns_with_the_wheels_at_rest(driving_mer):
+    """At rest the contact blends its forward and backward branches (weight 1/2): the batch does the same."""
+    spec, _ = driving_mer
+    problem = _problem(spec)
+    _, z0 = _extra(spec)
+    y = np.concatenate([spec.q0, spec.u0, z0])
+    Y = y[:, None] + np.diag(1e-6 * np.maximum(np.abs(y), 1e-3))
+    batched = problem.columns(0.0, Y)
+    single = np.column_stack([problem(0.0, Y[:, k].copy()) for k in range(Y.shape[1])])
+    assert np.allclose(batched, single, rtol=1e-10, atol=1e-9)
+
+
+def _stiff_pendulum():
+    """The pendulum with a joint torque from a fast first-order lag z (time constant 1 ms) of -k q: stiff."""
+    def loads(t, state):
+        tau = float(state.z[0])
+        return Loads(joint_torque={"hinge": tau}, extra_rate=np.array([(-20.0 * state.q[0] - tau) / 1e-3]))
+
+    return ex.pendulum_system(), loads
+
+
+def _in_chunks(cache, n=4):
+    system, loads = _stiff_pendulum()
+    q, u, z, n_rhs = [0.3], [0.0], [0.0], 0
+    for k in range(n):
+        r = simulate(system, (k / n, (k + 1) / n), q, u, loads=loads, z0=z, extra_names=("tau",), method="BDF",
+                     rtol=1e-6, atol=1e-9, jacobian_cache=cache)
+        q, u, z, n_rhs = r.y[:1, -1], r.y[1:2, -1], r.y[2:, -1], n_rhs + r.n_rhs
+        assert r.status == 0 and r.n_rhs > r.nfev    # n_rhs counts the Jacobian columns as well
+    return r.y[:, -1], n_rhs
+
+
+def test_carried_jacobian_keeps_the_solution_and_saves_evaluations():
+    cache = JacobianCache()
+    y_cached, n_cached = _in_chunks(cache)
+    y_fresh, n_fresh = _in_chunks(None)
+    assert cache.reused == 3 and cache.computed >= 1
+    # both runs are accurate to the tolerance: compare with a tight single run
+    system, loads = _stiff_pendulum()
+    ref = simulate(system, (0.0, 1.0), [0.3], [0.0], loads=loads, z0=[0.0], extra_names=("tau",), method="Radau",
+                   rtol=1e-10, atol=1e-12).y[:, -1]
+    assert np.allclose(y_cached, ref, rtol=1e-4, atol=1e-5)
+    assert np.allclose(y_fresh, ref, rtol=1e-4, atol=1e-5)
+    assert n_cached < n_fresh
+
+
+def test_jacobian_cache_ignored_by_explicit_methods():
+    cache = JacobianCache()
+    system, _ = _stiff_pendulum()
+    simulate(system, (0.0, 0.1), [0.3], [0.0], method="DOP853", jacobian_cache=cache)
+    assert cache.J is None and cache.computed == 0 and cache.reused == 0
