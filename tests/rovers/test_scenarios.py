@@ -16,6 +16,7 @@ from rover_vrml_checker import check_vrml
 from rovers.config import ScenarioConfig
 from rovers.outputs import write_outputs
 from rovers.result import WHEELS
+from rovers.scenario_setup import TILT_DELAY
 from rovers.simulation import simulate_scenario
 
 BASE = dict(rover="mer", soil="dry_sand", gravity=3.71)
@@ -106,6 +107,14 @@ def test_tilt_table_angle_agrees_with_quasi_static_estimate(direction, start_deg
     assert r.extra["stability_estimate_mode"] == mode
     assert abs(r.extra["stance_lost_angle_deg"] - r.extra["stability_estimate_deg"]) < 3.0
     assert r.extra["stability_estimate_deg"] <= r.extra["tip_over_polygon_deg"]
+    if mode == "friction":
+        # sharper: the front wheels reach their peak friction (the onset of the slide; the slide check needs
+        # 0.5 s of motion to fire) where the stance analysis says no admissible forces are left
+        ratio = r.series["drawbar_pull"][:, 0] / np.maximum(r.series["normal_load"][:, 0], 1e-9)
+        t_peak = r.t[int(np.argmax(ratio))]
+        onset = start_deg + 2.0 * max(t_peak - TILT_DELAY, 0.0)
+        assert ratio.max() > 0.95 * 2.5
+        assert abs(onset - r.extra["friction_stance_deg"]) < 0.5
 
 
 def test_rcle_settles_on_its_three_bogie_statics():
