@@ -357,7 +357,7 @@ class _Problem:
     def columns(self, t, Y):
         """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian.
 
-        With a batched ``loads.many(t, states) -> list of Loads`` the loads of all m columns come from one call
+        With a batched ``loads.many(states) -> list of Loads`` the loads of all m columns come from one call
         (the mechanics stays per column); else column by column."""
         out = np.empty(Y.shape)
         many = getattr(self.loads, "many", None)
@@ -371,7 +371,7 @@ class _Problem:
             kins.append(self._kinematics(t, Y[:, k], ws))
             # the point Jacobians of this column, for its point loads after the batch (the buffer is reused)
             jacobians.append(_PointJacobians(ws.P_J.copy(), ws.P_Jw.copy(), ws.P_C.copy()))
-        loads = many(t, [kin[0] for kin in kins])
+        loads = many([kin[0] for kin in kins])
         for k, (kin, L) in enumerate(zip(kins, loads)):
             out[:, k] = self._finish(t, kin, L, jacobians[k])
         return out
@@ -646,6 +646,28 @@ def _integrate(problem, t0, t1, y0, method, options, events, t_eval):
     return ts, ys, t_events, status, message, solver
 
 
+def _output_loads(problem: _Problem, t, y):
+    """The loads at every output sample (None where they fail), in one ``loads.many(states, outputs=True)`` call
+    when the loads have a batched form; None without loads."""
+    if problem.loads is None:
+        return None
+    many = getattr(problem.loads, "many", None)
+    if many is not None and problem.s.n_points:
+        problem.n_eval += t.size
+        try:
+            return many([problem._kinematics(t[k], y[:, k], problem.s._ws_rhs)[0] for k in range(t.size)],
+                        outputs=True)
+        except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError):
+            problem.n_eval -= t.size  # one sample failed: sample by sample below (NaN where it fails)
+    loads = []
+    for k in range(t.size):
+        try:
+            loads.append(problem.evaluate(t[k], y[:, k])[1])
+        except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError):
+            loads.append(None)
+    return loads
+
+
 def _outputs(problem: _Problem, t, y):
     s = problem.s
     names = []
@@ -654,6 +676,7 @@ def _outputs(problem: _Problem, t, y):
     names += ["kinetic_energy", "potential_energy"]
     names += [f"{p}_{c}" for p in s.point_names for c in "xyz"]
     rows, user = [], {}
+    loads = _output_loads(problem, t, y)
     for k in range(t.size):
         yk = y[:, k]
         q, u = yk[: s.n_q], yk[s.n_q: s.n_q + s.n_u]
@@ -667,11 +690,8 @@ def _outputs(problem: _Problem, t, y):
         if s.n_points:
             row += s.point_state(q, u, qp, up).position.ravel().tolist()
         rows.append(row)
-        if problem.loads is not None:
-            try:
-                _, L = problem.evaluate(t[k], yk)
-            except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError):
-                L = None
+        if loads is not None:
+            L = loads[k]
             for key, val in ((L.outputs or {}) if L is not None else {}).items():
                 user.setdefault(key, np.full(t.size, np.nan))[k] = val
     arr = np.array(rows).reshape(t.size, len(names))

@@ -201,10 +201,11 @@ class RunOutput:
 def _loads_function(spec: RunSpec):
     """The ``loads(t, state) -> mbs.Loads`` callback coupling ground and drives.
 
-    It carries the batched form ``loads.many(t, states) -> list of Loads`` that :mod:`mbs.simulate` uses for
-    the finite-difference columns of a Jacobian: the six wheels of all m columns go through the contact model
-    in one call of 6 m wheels (each wheel's contact depends only on its own kinematics and soil state, so the
-    forces are those of m single calls); the outputs, which no Jacobian reads, are left out there.
+    It carries the batched form ``loads.many(states, outputs=False) -> list of Loads`` that :mod:`mbs.simulate`
+    uses for the finite-difference columns of a Jacobian and for the output samples: the six wheels of all m
+    states go through the contact model in one call of 6 m wheels (each wheel's contact depends only on its own
+    kinematics and soil state, so the forces are those of m single calls); the outputs, which no Jacobian reads,
+    only when asked for.
     """
     from mbs.simulate import Loads
 
@@ -264,19 +265,18 @@ def _loads_function(spec: RunSpec):
             check(t, np.zeros(0))
         return assemble(t, state, contact, True)
 
-    def many(t, states):
+    def many(states, outputs=False):
         if ground is None:
-            return [loads(t, state) for state in states]
-        m = len(states)
+            return [loads(state.t, state) for state in states]
+        t = states[0].t
         P, V, C, W = (np.concatenate([getattr(st.points, name)[wp] for st in states])
                       for name in ("position", "velocity", "rotation", "angular_velocity"))
         check(t, P)
         F, T, zdot, out = ground.evaluate(t, P, V, C, W, None,
                                           np.concatenate([st.z[6:6 + 6 * n_g] for st in states]))
-        v_fwd = out["forward_speed"]
         n_z = 6 * n_g
-        return [assemble(t, st, (F[6 * k:6 * k + 6], T[6 * k:6 * k + 6], zdot[n_z * k:n_z * (k + 1)],
-                                 {"forward_speed": v_fwd[6 * k:6 * k + 6]}), False)
+        return [assemble(st.t, st, (F[6 * k:6 * k + 6], T[6 * k:6 * k + 6], zdot[n_z * k:n_z * (k + 1)],
+                                    {key: value[6 * k:6 * k + 6] for key, value in out.items()}), outputs)
                 for k, st in enumerate(states)]
 
     loads.deadline = deadline

@@ -94,3 +94,14 @@ def test_jacobian_cache_ignored_by_explicit_methods():
     system, _ = _stiff_pendulum()
     simulate(system, (0.0, 0.1), [0.3], [0.0], method="DOP853", jacobian_cache=cache)
     assert cache.J is None and cache.computed == 0 and cache.reused == 0
+
+
+def test_batched_output_samples_equal_single_evaluations(driving_mer):
+    """The recorded outputs (wheel slip, loads, torques), batched per chunk, are those of single evaluations."""
+    spec, raw = driving_mer
+    problem = _problem(spec)
+    for k in (0, raw.t.size // 2, raw.t.size - 1):
+        _, L = problem.evaluate(float(raw.t[k]), raw.y[:, k].copy())
+        assert set(L.outputs) <= set(raw.outputs) and len(L.outputs) == 30
+        for key, value in L.outputs.items():
+            assert raw.outputs[key][k] == pytest.approx(value, rel=1e-12, abs=1e-12), key
