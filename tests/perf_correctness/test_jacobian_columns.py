@@ -96,12 +96,18 @@ def test_jacobian_cache_ignored_by_explicit_methods():
     assert cache.J is None and cache.computed == 0 and cache.reused == 0
 
 
-def test_batched_output_samples_equal_single_evaluations(driving_mer):
+def test_batched_output_samples_equal_single_evaluations():
     """The recorded outputs (wheel slip, loads, torques), batched per chunk, are those of single evaluations."""
-    spec, raw = driving_mer
+    cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=0.3, rheology=True)
+    spec, _ = setup(cfg)
+    names, z0 = _extra(spec)
+    res = simulate(spec.rover.system, (0.0, 0.3), spec.q0, spec.u0, loads=_loads_function(spec), z0=z0,
+                   extra_names=names, prescribed=spec.rover.prescribed(), method="BDF", rtol=1e-3, atol=1e-5,
+                   max_step=0.02, t_eval=np.linspace(0.0, 0.3, 7))
+    assert res.status == 0
     problem = _problem(spec)
-    for k in (0, raw.t.size // 2, raw.t.size - 1):
-        _, L = problem.evaluate(float(raw.t[k]), raw.y[:, k].copy())
-        assert set(L.outputs) <= set(raw.outputs) and len(L.outputs) == 30
+    for k in range(res.t.size):
+        _, L = problem.evaluate(float(res.t[k]), res.y[:, k].copy())
+        assert len(L.outputs) == 30
         for key, value in L.outputs.items():
-            assert raw.outputs[key][k] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+            assert res.outputs[key][k] == pytest.approx(value, rel=1e-12, abs=1e-12), key
