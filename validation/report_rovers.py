@@ -161,7 +161,7 @@ def rovers_section(ctx: dict):
     Parameters
     ----------
     ctx : dict
-        Report context; ``ctx["dynamic"]`` adds the coupled simulations (a slope sweep and the lateral tilt
+        Report context; ``ctx["dynamic"]`` adds the coupled simulations (a slope sweep and the tilt
         table of both rovers, about a minute; off unless set, ``rovermob validate`` sets it by default).
 
     Returns
@@ -248,21 +248,24 @@ def rovers_section(ctx: dict):
     if dynamic is not None:
         parts += dynamic
     else:
-        parts.append(H.notice("Dynamic rover runs (the slope sweep and the lateral tilt table of both rovers, about "
+        parts.append(H.notice("Dynamic rover runs (the slope sweep and the tilt tables of both rovers, about "
                               "a minute) were left out (`rovermob validate --no-dynamic`)."))
     return parts, out
 
 
 #: slopes of the report's dynamic slope sweep, deg (dry sand: the quasi-static limit lies below 10 deg)
 DYNAMIC_SLOPES_DEG = (0.0, 2.5, 5.0, 7.5, 10.0)
-#: lateral tilt-table runs: start angle [deg] (a few degrees below the expected tip) and simulated time [s]
-DYNAMIC_TILT = {"mer": (34.0, 8.0), "rcle": (46.0, 6.0)}
+#: tilt-table runs per (rover, direction): start angle [deg] (a few degrees below the expected stance loss) and
+#: simulated time [s]
+DYNAMIC_TILT = {("mer", "lateral"): (34.0, 8.0), ("rcle", "lateral"): (46.0, 6.0),
+                ("mer", "longitudinal"): (44.0, 7.0), ("rcle", "longitudinal"): (46.0, 8.0)}
 
 
 def _dynamic_runs(ctx: dict, out: dict):
     """The coupled simulations behind the quasi-static comparison: a slope sweep (rovers.sweep.slope_sweep) and the
-    lateral tilt table for both rovers. ``ctx``: ``dynamic_duration`` (s per slope run, default 10), ``executor``
-    and ``runner`` (passed to slope_sweep; default a process pool of ``workers`` processes)."""
+    tilt tables (lateral and longitudinal) for both rovers. ``ctx``: ``dynamic_duration`` (s per slope run,
+    default 10), ``executor`` and ``runner`` (passed to slope_sweep; default a process pool of ``workers``
+    processes)."""
     from rovers.config import ScenarioConfig
     from rovers.result import summary
     from rovers.simulation import simulate_scenario
@@ -290,15 +293,18 @@ def _dynamic_runs(ctx: dict, out: dict):
         dyn["slope"][rover] = runs
         dyn[f"highest_slope_climbed_deg/{rover}"] = high
         rows_limit.append([rover, high, out[rover]["gradeability_deg"]])
-        start, t_tilt = DYNAMIC_TILT[rover]
-        say(f"validate: dynamic lateral tilt table {rover} ({t_tilt:g} s)")
-        cfg = ScenarioConfig(rover=rover, scenario="tilt", soil="none", gravity=G_MARS, duration=t_tilt,
-                             slope=math.radians(start), direction="lateral", tilt_rate=math.radians(2.0),
-                             friction=2.5)
-        s = summary(simulate_scenario(cfg))
-        dyn["tilt"][rover] = s
-        rows_tilt.append([rover, s.get("status"), s.get("tip_over_angle_deg"), s.get("tip_over_estimate_deg"),
-                          s.get("tip_over_polygon_deg"), out[rover]["tip_over_lateral_deg"]])
+        for direction in ("lateral", "longitudinal"):
+            start, t_tilt = DYNAMIC_TILT[(rover, direction)]
+            say(f"validate: dynamic {direction} tilt table {rover} ({t_tilt:g} s)")
+            cfg = ScenarioConfig(rover=rover, scenario="tilt", soil="none", gravity=G_MARS, duration=t_tilt,
+                                 slope=math.radians(start), direction=direction, tilt_rate=math.radians(2.0),
+                                 friction=2.5)
+            s = summary(simulate_scenario(cfg))
+            dyn["tilt"][f"{rover}/{direction}"] = s
+            rows_tilt.append([rover, direction, s.get("status"), s.get("stance_lost_angle_deg"),
+                              s.get("stability_estimate_deg"), s.get("stability_estimate_mode"),
+                              s.get("friction_stance_deg"), s.get("tip_over_polygon_deg"),
+                              out[rover].get(f"tip_over_{direction}_deg")])
     out["dynamic"] = dyn
     return [H.paragraph("The coupled simulations (rovers.simulation: the 15-DOF mbs model, a terra contact with "
                         "ruts under each wheel, PI drives): each slope run settles on level ground, ramps to "
@@ -310,11 +316,15 @@ def _dynamic_runs(ctx: dict, out: dict):
                     f"Dynamic slope sweep on dry_sand, {duration:g} s per run."),
             H.table(["rover", "highest slope climbed, dynamic [deg]", "quasi-static gradeability [deg]"],
                     rows_limit, "The dynamic limit on the sweep's grid against the quasi-static estimate."),
-            H.table(["rover", "status", "simulated tip-over [deg]", "estimate, deformed pose [deg]",
-                     "contact polygon, deformed pose [deg]", "contact polygon, rest pose [deg]"], rows_tilt,
-                    "Lateral tilt table (rigid, mu 2.5, 2 deg/s): the simulated angle at which the stance is "
-                    "lost against the quasi-static estimates (MER: the first wheel lift of its suspension "
-                    "statics; RCL-E: the contact polygon).")]
+            H.table(["rover", "direction", "status", "stance lost, simulated [deg]", "estimate [deg]",
+                     "estimate from", "friction stance bound [deg]", "contact polygon, deformed pose [deg]",
+                     "contact polygon, rest pose [deg]"], rows_tilt,
+                    "Tilt table (rigid, mu 2.5, braked wheels, 2 deg/s): the table angle at which the run "
+                    "stopped tipped over or slid, against the quasi-static estimate in the pose settled 1 s "
+                    "into the run: the smallest of the contact-polygon angle, the first wheel lift of the "
+                    "suspension statics where those are exact (MER lateral), and the friction stance bound "
+                    "(rovers.stance: beyond it no contact forces within the friction cone hold the rover). The "
+                    "slide check needs 0.5 s of motion, so a slide is reported 1-2 deg after its onset.")]
 
 
 def derivation_summary(name: str, system, q):

@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     parser.add_argument("--folds", type=int, default=5, metavar="K", help="K-fold CV of the loop (default 5)")
     parser.add_argument("--dynamic", action=argparse.BooleanOptionalAction, default=True,
-                        help="run the coupled rover simulations of section 5 (slope sweep and lateral tilt table "
+                        help="run the coupled rover simulations of section 5 (slope sweep and tilt tables "
                              "of both rovers, about a minute; default on, --no-dynamic leaves them out)")
     parser.add_argument("--dynamic-duration", type=float, default=10.0, metavar="S",
                         help="simulated time of each dynamic slope run, s (default 10)")

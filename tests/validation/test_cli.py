@@ -122,7 +122,8 @@ def test_dynamic_runs_build_valid_scenario_configs(monkeypatch):
     out = {r: {"slip_vs_slope": {}, "gradeability_deg": 7.5, "tip_over_lateral_deg": 56.0} for r in ("mer", "rcle")}
     with cf.ThreadPoolExecutor(2) as pool:
         parts = report_rovers._dynamic_runs({"dynamic_duration": 9.0, "executor": pool, "runner": fake_runner}, out)
-    assert [(c.scenario, c.rover, c.direction) for c in seen] == [("tilt", "mer", "lateral"), ("tilt", "rcle", "lateral")]
+    assert [(c.scenario, c.rover, c.direction) for c in seen] == [
+        ("tilt", r, d) for r in ("mer", "rcle") for d in ("lateral", "longitudinal")]
     assert sorted((c.rover, round(math.degrees(c.slope), 6)) for c in swept) == sorted(
         (r, a) for r in ("mer", "rcle") for a in report_rovers.DYNAMIC_SLOPES_DEG)
     assert all(c.duration == 9.0 and c.soil == "dry_sand" for c in swept)
