@@ -69,7 +69,7 @@ def test_unbounded_friction_gives_the_contact_polygon_angle(rovers_at_rest, name
     assert friction_stance_angle(m, G_MARS, downhill, 1e3, math.inf) == pytest.approx(polygon, abs=math.radians(0.05))
 
 
-def test_brake_limit_sets_the_hold_of_mer_facing_downhill(rovers_at_rest):
+def test_brake_limit_sets_the_hold_of_mer_facing_uphill(rovers_at_rest):
     """Each braked wheel passes at most tau_max / r of tangential force (moment balance of the wheel about its
     axle), so six of them hold the rover up to sin(alpha) = 6 tau_max / (r m g)."""
     rover, q, qp, m = rovers_at_rest["mer"]
