@@ -114,6 +114,9 @@ class LeftSideBump:
 
 
 TILT_DELAY = 1.0  # s the tilt table stays at its start angle (landing, settling)
+# m/s: on the tilt table the rover is at rest in the table frame (quasi-static creep < 1 mm/s); it has lost its
+# stance once its kinetic energy reaches 1/2 m v^2 at this speed
+ONSET_SPEED = 0.005
 
 
 def _table_angle(cfg, t: float) -> float:
@@ -407,8 +410,10 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
 
     ``stability_estimate_deg`` is the smallest of the polygon angle, the exact lift angle and the friction stance
     angle, ``stability_estimate_mode`` names which; ``tip_over_estimate_deg`` the smaller of the first two (the
-    tip-over alone). ``stance_lost_angle_deg`` is the table angle at which the run stopped ``tipped_over`` or
-    ``slid`` (None otherwise), ``tip_over_angle_deg`` the same for ``tipped_over`` only.
+    tip-over alone). Simulated: ``motion_onset_angle_deg``, the table angle at which the rover starts to move
+    after the touch-down (kinetic energy 1/2 m v^2 at :data:`ONSET_SPEED`; the stop checks need the motion to
+    develop: a slide 0.5 s of it), ``stance_lost_angle_deg`` the earlier of that and the angle at which the run
+    stopped ``tipped_over`` or ``slid``, ``tip_over_angle_deg`` the stop angle for ``tipped_over`` only.
     """
     from rovers.stance import friction_stance_angle, stance_matrices
     from rovers.statics import centre_of_mass, first_lift_angle, statics_model, tip_over_angle
@@ -454,5 +459,12 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
     mode = next(name for name, a in modes.items() if a <= min(modes.values()) + math.radians(0.05))
     out["stability_estimate_deg"] = math.degrees(modes[mode])
     out["stability_estimate_mode"] = mode
-    out["stance_lost_angle_deg"] = math.degrees(angle_end) if raw.status in ("tipped_over", "slid") else None
+    t = np.asarray(raw.t)
+    # the rover moves: T >= 1/2 m v_onset^2 after the touch-down
+    T_onset = 0.5 * rover.total_mass * ONSET_SPEED ** 2
+    moving = np.flatnonzero((t > TILT_DELAY) & (series["kinetic_energy"] >= T_onset))
+    onset = _table_angle(cfg, t[moving[0]]) if moving.size else None
+    out["motion_onset_angle_deg"] = None if onset is None else math.degrees(onset)
+    lost = [a for a in (onset, angle_end if raw.status in ("tipped_over", "slid") else None) if a is not None]
+    out["stance_lost_angle_deg"] = math.degrees(min(lost)) if lost else None
     return out

@@ -319,12 +319,12 @@ def _dynamic_runs(ctx: dict, out: dict):
             H.table(["rover", "direction", "status", "stance lost, simulated [deg]", "estimate [deg]",
                      "estimate from", "friction stance bound [deg]", "contact polygon, deformed pose [deg]",
                      "contact polygon, rest pose [deg]"], rows_tilt,
-                    "Tilt table (rigid, mu 2.5, braked wheels, 2 deg/s): the table angle at which the run "
-                    "stopped tipped over or slid, against the quasi-static estimate in the pose settled 1 s "
+                    "Tilt table (rigid, mu 2.5, braked wheels, 2 deg/s): the table angle at which the rover "
+                    "starts to move (kinetic energy of 5 mm/s) or the run stops tipped over or slid, whichever "
+                    "is first, against the quasi-static estimate in the pose settled 1 s "
                     "into the run: the smallest of the contact-polygon angle, the first wheel lift of the "
                     "suspension statics where those are exact (MER lateral), and the friction stance bound "
-                    "(rovers.stance: beyond it no contact forces within the friction cone hold the rover). The "
-                    "slide check needs 0.5 s of motion, so a slide is reported 1-2 deg after its onset.")]
+                    "(rovers.stance: beyond it no contact forces within the friction cone hold the rover).")]
 
 
 def derivation_summary(name: str, system, q):

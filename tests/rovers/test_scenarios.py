@@ -125,17 +125,21 @@ def test_rcle_settles_on_its_three_bogie_statics():
 
 
 @pytest.mark.slow
-def test_rcle_lateral_tilt_agrees_with_contact_polygon():
-    """RCL-E's rear bogie pivots about x, so the lift statics are not exact; the estimate is the polygon angle."""
-    r = simulate_scenario(ScenarioConfig(scenario="tilt", duration=8.0, slope=math.radians(46), direction="lateral",
-                                         tilt_rate=math.radians(2.0), friction=2.5, **(BASE | {"rover": "rcle"})))
+@pytest.mark.parametrize("direction, start_deg, duration, mode", [
+    # the rear bogie pivots about x, so the lift statics are not exact; friction does not bind first
+    ("lateral", 46.0, 8.0, "contact polygon"),
+    # the side bogies stand on their middle wheels from the touch-down and flip where friction runs out
+    ("longitudinal", 46.0, 8.0, "friction"),
+])
+def test_rcle_tilt_agrees_with_the_quasi_static_estimate(direction, start_deg, duration, mode):
+    r = simulate_scenario(ScenarioConfig(scenario="tilt", duration=duration, slope=math.radians(start_deg),
+                                         direction=direction, tilt_rate=math.radians(2.0), friction=2.5,
+                                         **(BASE | {"rover": "rcle"})))
     assert r.status == "tipped_over", r.message
     assert r.extra["first_lift_exact"] is False
-    assert abs(r.extra["tip_over_angle_deg"] - r.extra["tip_over_polygon_deg"]) < 3.0
-    # friction does not bind first: the friction stance bound sits at the polygon angle
-    assert r.extra["stability_estimate_mode"] == "contact polygon"
+    assert r.extra["stability_estimate_mode"] == mode
     assert abs(r.extra["stance_lost_angle_deg"] - r.extra["stability_estimate_deg"]) < 3.0
-    assert r.extra["friction_stance_deg"] >= r.extra["tip_over_polygon_deg"] - 0.5
+    assert abs(r.extra["tip_over_angle_deg"] - r.extra["tip_over_polygon_deg"]) < 3.0
 
 
 @pytest.mark.slow
