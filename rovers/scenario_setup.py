@@ -396,70 +396,37 @@ def finish(cfg: ScenarioConfig, spec, context, raw) -> RoverResult:
 def _tilt_summary(cfg, spec, context, raw, series) -> dict:
     """Simulated stability limit and the quasi-static estimates from the deformed pose 1 s into the run.
 
-    Three quasi-static angles, all in the pose the rover has settled into on the table (1 s after the start, at
-    the start angle):
-
-    - ``tip_over_polygon_deg``: the contact-polygon tip angle (:func:`rovers.statics.tip_over_angle`);
-    - ``first_lift_estimate_deg``: the angle at which the statics of the suspension lift the first wheel
-      (:func:`rovers.statics.first_lift_angle`). They leave out the tangential contact forces and are exact only
-      when every pivot axis is parallel to them (MER on a lateral tilt, ``first_lift_exact``); on a rocker-bogie
-      the differential then folds;
-    - ``friction_stance_deg``: the largest angle at which any contact forces within the table friction and brake
-      torques within the brake limit hold the rover (:func:`rovers.stance.friction_stance_angle`, on the wheels
-      loaded in that pose, scanned up from the table angle there), an upper bound on the angle it can stand at.
-
-    ``stability_estimate_deg`` is the smallest of the polygon angle, the exact lift angle and the friction stance
-    angle, ``stability_estimate_mode`` names which; ``tip_over_estimate_deg`` the smaller of the first two (the
-    tip-over alone). Simulated: ``motion_onset_angle_deg``, the table angle at which the rover starts to move
-    after the touch-down (kinetic energy 1/2 m v^2 at :data:`ONSET_SPEED`; the stop checks need the motion to
-    develop: a slide 0.5 s of it), ``stance_lost_angle_deg`` the earlier of that and the angle at which the run
-    stopped ``tipped_over`` or ``slid``, ``tip_over_angle_deg`` the stop angle for ``tipped_over`` only.
+    The estimates (:func:`rovers.tilt_table.quasi_static_estimates`) come from the pose the rover has settled
+    into on the table (1 s after the start, at the start angle), the friction stance on the wheels loaded there:
+    ``tip_over_polygon_deg``, ``first_lift_estimate_deg`` (with ``first_lift_wheel``, ``first_lift_exact``),
+    ``friction_stance_deg``, and the binding one, ``stability_estimate_deg`` from ``stability_estimate_mode``;
+    ``tip_over_estimate_deg`` is the smaller of the polygon and the exact lift angle (the tip-over alone).
+    Simulated: ``motion_onset_angle_deg``, the table angle at which the rover starts to move after the
+    touch-down (kinetic energy 1/2 m v^2 at :data:`ONSET_SPEED`; the stop checks need the motion to develop:
+    a slide 0.5 s of it), ``stance_lost_angle_deg`` the earlier of that and the angle at which the run stopped
+    ``tipped_over`` or ``slid``, ``tip_over_angle_deg`` the stop angle for ``tipped_over`` only.
     """
-    from rovers.stance import friction_stance_angle, stance_matrices
-    from rovers.statics import centre_of_mass, first_lift_angle, statics_model, tip_over_angle
+    from rovers.tilt_table import quasi_static_estimates
 
     rover = spec.rover
-    system = rover.system
-    n_q = system.n_q
-    out = {"direction": context["direction"]}
-    angle_end = _table_angle(cfg, raw.t[-1] if raw.t.size else 0.0)
-    out["tip_over_angle_deg"] = math.degrees(angle_end) if raw.status == "tipped_over" else None
-    out["final_table_angle_deg"] = math.degrees(angle_end)
-    k = min(int(np.searchsorted(raw.t, 1.0)), raw.t.size - 1) if raw.t.size else 0
-    q = raw.y[:n_q, k].copy()
+    t = np.asarray(raw.t)
+    angle_end = _table_angle(cfg, t[-1] if t.size else 0.0)
+    out = {"direction": context["direction"], "final_table_angle_deg": math.degrees(angle_end),
+           "tip_over_angle_deg": math.degrees(angle_end) if raw.status == "tipped_over" else None}
+    k = min(int(np.searchsorted(t, TILT_DELAY)), t.size - 1) if t.size else 0
+    q = raw.y[:rover.system.n_q, k].copy()
     q[3:7] /= np.linalg.norm(q[3:7])
-    qp = np.zeros(system.n_p)
-    r_com, _ = system.body_state(q, qp)
-    com = centre_of_mass(system.m, r_com)
-    ps = system.point_state(q, np.zeros(system.n_u), qp, qp)
-    contacts = ps.position[rover.wheel_point] - np.array([0.0, 0.0, rover.radius])
-    polygon = tip_over_angle(contacts, com, -spec.uphill)
-    model = statics_model(rover, q, qp)
-    lift, wheel = first_lift_angle(model, cfg.gravity, context["direction"])
-    out["tip_over_polygon_deg"] = math.degrees(polygon)
-    out["first_lift_estimate_deg"] = math.degrees(lift)
-    out["first_lift_wheel"] = WHEELS[wheel]
-    # the lift statics are exact only if the tangential (downhill) contact forces have no moment about any
-    # pivot axis, i.e. every pivot axis is parallel to them: MER on a lateral tilt (all axes along y)
-    tangential = np.array([0.0, 1.0, 0.0]) if context["direction"] == "lateral" else np.array([1.0, 0.0, 0.0])
-    exact = all(abs(abs(np.dot(term[2], tangential)) - np.linalg.norm(term[2])) < 1e-6
-                for row in model.balances for term in row.terms)
-    out["first_lift_exact"] = bool(exact)
-    tip = min(polygon, lift) if exact else polygon
-    out["tip_over_estimate_deg"] = math.degrees(tip)
-    loads = np.array([raw.outputs[f"normal_load_{w}"][k] for w in WHEELS]) if raw.t.size else np.ones(6)
+    loads = np.array([raw.outputs[f"normal_load_{w}"][k] for w in WHEELS]) if t.size else np.ones(6)
     # the wheels on the table in that pose (a bogie's uphill wheel may have lifted on landing)
     on_table = np.flatnonzero(loads >= 0.01 * max(loads.sum(), 1e-9) / 6)
-    friction = friction_stance_angle(stance_matrices(rover, q, qp, contacts=on_table), cfg.gravity, -spec.uphill,
-                                     cfg.friction, spec.drive.max_torque, start=_table_angle(cfg, raw.t[k]))
-    out["friction_stance_deg"] = math.degrees(friction)
-    modes = {"contact polygon": polygon, "first wheel lift": lift if exact else math.inf, "friction": friction}
-    # the first of polygon, lift, friction within 0.05 deg of the smallest (the friction bound meets the polygon
-    # angle when friction does not bind)
-    mode = next(name for name, a in modes.items() if a <= min(modes.values()) + math.radians(0.05))
-    out["stability_estimate_deg"] = math.degrees(modes[mode])
-    out["stability_estimate_mode"] = mode
-    t = np.asarray(raw.t)
+    est = quasi_static_estimates(rover, q, context["direction"], cfg.gravity, cfg.friction, spec.drive.max_torque,
+                                 start=_table_angle(cfg, t[k] if t.size else 0.0), contacts=on_table)
+    out |= {"tip_over_polygon_deg": math.degrees(est.polygon), "first_lift_estimate_deg": math.degrees(est.first_lift),
+            "first_lift_wheel": WHEELS[est.first_lift_wheel], "first_lift_exact": bool(est.first_lift_exact),
+            "tip_over_estimate_deg": math.degrees(min(est.polygon, est.first_lift) if est.first_lift_exact
+                                                  else est.polygon),
+            "friction_stance_deg": math.degrees(est.friction_stance),
+            "stability_estimate_deg": math.degrees(est.estimate), "stability_estimate_mode": est.mode}
     # the rover moves: T >= 1/2 m v_onset^2 after the touch-down
     T_onset = 0.5 * rover.total_mass * ONSET_SPEED ** 2
     moving = np.flatnonzero((t > TILT_DELAY) & (series["kinetic_energy"] >= T_onset))
