@@ -2,9 +2,11 @@
 
 The rover stands with braked wheels (speed command 0) on a rigid, high-friction table whose slope is raised
 slowly (``--rate`` deg/s, from ``--start`` deg) until the rover tips over (the uphill wheels lose contact) or
-slides. ``summary.json`` reports ``tip_over_angle_deg`` (simulated), ``tip_over_estimate_deg`` (quasi-static,
-from the contact polygon and the centre of mass of the deformed pose, :func:`rovers.statics.tip_over_angle`)
-and ``direction``.
+slides. ``summary.json`` reports ``stance_lost_angle_deg`` (simulated: the rover starts to move, tips over or
+slides), ``tip_over_angle_deg`` (simulated, when it tipped over), ``stability_estimate_deg`` and
+``stability_estimate_mode`` (quasi-static, from the deformed pose: the smallest of the contact-polygon angle of
+its centre of mass, the exact first wheel lift and the friction stance, :func:`rovers.tilt_table.
+quasi_static_estimates`) and ``direction``.
 """
 from __future__ import annotations
 
