@@ -425,7 +425,7 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
             "first_lift_wheel": WHEELS[est.first_lift_wheel], "first_lift_exact": bool(est.first_lift_exact),
             "tip_over_estimate_deg": math.degrees(min(est.polygon, est.first_lift) if est.first_lift_exact
                                                   else est.polygon),
-            "friction_stance_deg": math.degrees(est.friction_stance),
+            "friction_stance_deg": None if est.friction_stance is None else math.degrees(est.friction_stance),
             "stability_estimate_deg": math.degrees(est.estimate), "stability_estimate_mode": est.mode}
     # the rover moves: T >= 1/2 m v_onset^2 after the touch-down
     T_onset = 0.5 * rover.total_mass * ONSET_SPEED ** 2

@@ -264,9 +264,10 @@ def friction_stance_angle(matrices: StanceMatrices, g: float, downhill, mu: floa
     r"""Friction stance angle alpha_f [rad]: the largest table angle at which admissible forces exist.
 
     The table tilts towards the unit vector ``downhill`` (x, y) of the table plane. A scan in 1 deg steps from
-    ``start`` [rad] (where the rover must be held: a pose with a wheel lifted may be in equilibrium only on the
-    slope it settled on) brackets the first infeasible angle, and bisection refines it to 1e-5 rad. Returns
-    pi/2 if the rover is held at every angle up to 90 deg.
+    ``start`` [rad] (a pose with a wheel lifted may be in equilibrium only on the slope it settled on) brackets
+    the first infeasible angle, and bisection refines it to 1e-5 rad; if the rover is not held at ``start`` but
+    is on the level table, the bisection runs between the two. Returns pi/2 if the rover is held at every angle
+    up to 90 deg; raises ValueError if it is held neither at ``start`` nor on the level.
 
     Examples
     --------
@@ -294,15 +295,18 @@ def friction_stance_angle(matrices: StanceMatrices, g: float, downhill, mu: floa
     def held(angle):
         return admissible_forces(matrices, _gravity(g, angle, d), mu, tau_max, n_facets) is not None
 
-    if not held(start):
-        raise ValueError(f"the rover is not held at rest at the start angle {math.degrees(start):.2f} deg: "
-                         "no admissible contact forces")
-    lo = start
-    while lo + SCAN_STEP < 0.5 * math.pi and held(lo + SCAN_STEP):
-        lo += SCAN_STEP
-    hi = min(lo + SCAN_STEP, 0.5 * math.pi)
-    if hi >= 0.5 * math.pi and held(hi):
-        return 0.5 * math.pi
+    if held(start):
+        lo = start
+        while lo + SCAN_STEP < 0.5 * math.pi and held(lo + SCAN_STEP):
+            lo += SCAN_STEP
+        hi = min(lo + SCAN_STEP, 0.5 * math.pi)
+        if hi >= 0.5 * math.pi and held(hi):
+            return 0.5 * math.pi
+    elif start > 0.0 and held(0.0):  # the bound lies below the start angle
+        lo, hi = 0.0, start
+    else:
+        raise ValueError(f"the rover is not held at rest at the start angle {math.degrees(start):.2f} deg "
+                         "(nor on the level table): no admissible contact forces")
     while hi - lo > ANGLE_TOLERANCE:
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if held(mid) else (lo, mid)

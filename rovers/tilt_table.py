@@ -48,8 +48,11 @@ class TiltEstimates:
 
     Attributes
     ----------
-    polygon, first_lift, friction_stance : float
-        The three angles of the module docstring.
+    polygon, first_lift : float
+        The first two angles of the module docstring.
+    friction_stance : float or None
+        The third; None when no admissible contact forces hold the pose, neither at the start angle nor on the
+        level table (it does not count towards the estimate then).
     first_lift_wheel : int
         Index (FL, FR, ML, MR, RL, RR) of the wheel the statics lift first.
     first_lift_exact : bool
@@ -67,18 +70,21 @@ class TiltEstimates:
     (0.8, 'first wheel lift')
     >>> TiltEstimates(0.9, 0.8, 0.85, 0, False).mode
     'friction'
+    >>> TiltEstimates(0.9, 0.8, None, 0, False).mode
+    'contact polygon'
     """
 
     polygon: float
     first_lift: float
-    friction_stance: float
+    friction_stance: float | None
     first_lift_wheel: int
     first_lift_exact: bool
 
     @property
     def _modes(self) -> dict:
         lift = self.first_lift if self.first_lift_exact else math.inf
-        return {"contact polygon": self.polygon, "first wheel lift": lift, "friction": self.friction_stance}
+        friction = math.inf if self.friction_stance is None else self.friction_stance
+        return {"contact polygon": self.polygon, "first wheel lift": lift, "friction": friction}
 
     @property
     def mode(self) -> str:
@@ -141,6 +147,11 @@ def quasi_static_estimates(rover, q, direction: str, g: float, mu: float, tau_ma
     polygon = tip_over_angle(centres - np.array([0.0, 0.0, rover.radius]), com, downhill)
     model = statics_model(rover, q, qp)
     lift, wheel = first_lift_angle(model, g, direction)
-    friction = friction_stance_angle(stance_matrices(rover, q, qp, contacts=contacts), g, downhill, mu, tau_max,
-                                     start=start)
+    try:
+        friction = friction_stance_angle(stance_matrices(rover, q, qp, contacts=contacts), g, downhill, mu,
+                                         tau_max, start=start)
+    except ValueError as exc:
+        if "not held at rest" not in str(exc):
+            raise
+        friction = None
     return TiltEstimates(polygon, lift, friction, wheel, _lift_statics_exact(model, direction))

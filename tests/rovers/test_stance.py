@@ -154,5 +154,11 @@ def test_bad_contacts_and_a_start_angle_the_rover_is_not_held_at(rovers_at_rest)
     rover, q, qp, _ = rovers_at_rest["mer"]
     with pytest.raises(ValueError, match=r"contacts must be distinct wheel indices in 0..5, got \[0, 0\]"):
         stance_matrices(rover, q, qp, contacts=[0, 0])
+    # the box slides at atan(0.5) = 26.6 deg: from a start beyond it the bound is found below the start
+    box = _box(10.0, 0.5, 0.5, 0.5)
+    assert friction_stance_angle(box, 9.81, (-1.0, 0.0), 0.5, math.inf, start=math.radians(40)) == \
+        pytest.approx(math.atan(0.5), abs=2e-5)
+    # a box standing on its two uphill corners only is held nowhere
+    lopsided = StanceMatrices(box.G, box.A[:, :6], box.B)
     with pytest.raises(ValueError, match="not held at rest at the start angle 40.00 deg"):
-        friction_stance_angle(_box(10.0, 0.5, 0.5, 0.5), 9.81, (-1.0, 0.0), 0.5, math.inf, start=math.radians(40))
+        friction_stance_angle(lopsided, 9.81, (-1.0, 0.0), 0.5, math.inf, start=math.radians(40))
