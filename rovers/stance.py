@@ -208,50 +208,69 @@ def _check(mu, tau_max, n_facets):
         raise ValueError(f"n_facets must be an integer >= 3, got {n_facets!r}")
 
 
-def admissible_forces(matrices: StanceMatrices, gravity, mu: float, tau_max: float,
-                      n_facets: int = N_FACETS) -> AdmissibleForces | None:
-    r"""An admissible set of contact forces and brake torques holding the rover under ``gravity``, or None.
-
-    Solves the feasibility problem of the module docstring with :func:`scipy.optimize.linprog` (HiGHS):
-
-    .. math:: A F + B \tau = -G \mathbf g, \quad N_i \ge 0, \quad \hat d_k \cdot T_i \le \mu N_i,
-              \quad |\tau_i| \le \tau_{max}
-
-    Examples
-    --------
-    The two-point box of :class:`StanceMatrices` on a 30 deg slope needs friction tan 30 deg = 0.577:
-
-    >>> m = StanceMatrices(G=[[1.0, 0, 0], [0, 0, 1.0], [0, 0, 0]],
-    ...                    A=[[1, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 1], [0, 0, 1.0, 0, 0, -1.0]], B=np.zeros((3, 2)))
-    >>> g = 9.81 * np.array([-math.sin(math.radians(30)), 0.0, -math.cos(math.radians(30))])
-    >>> admissible_forces(m, g, 0.5, math.inf) is None, admissible_forces(m, g, 0.6, math.inf) is not None
-    (True, True)
-    """
+def _solve(matrices: StanceMatrices, gravity, mu: float, tau_max: float, n_facets: int, least: bool):
+    """The LP: variables F (3 n_c), tau (n_b), s (n_c); minimise sum s (``least``) or find any feasible point."""
     from scipy.optimize import linprog
 
-    _check(mu, tau_max, n_facets)
     n_c, n_b = matrices.n_contacts, matrices.B.shape[1]
-    n_x = 3 * n_c + n_b
+    n_x = 4 * n_c + n_b
     phi = 2.0 * math.pi * np.arange(int(n_facets)) / int(n_facets)
-    rows = np.zeros((n_c * phi.size, n_x))
+    rows = np.zeros((n_c * (phi.size + 1), n_x))
     for i in range(n_c):
-        block = rows[i * phi.size:(i + 1) * phi.size]
-        # circumscribed friction pyramid: d_k . T_i - mu N_i <= 0
-        block[:, 3 * i], block[:, 3 * i + 1], block[:, 3 * i + 2] = np.cos(phi), np.sin(phi), -mu
+        block = rows[i * (phi.size + 1):(i + 1) * (phi.size + 1)]
+        # circumscribed friction pyramid: d_k . T_i <= s_i <= mu N_i
+        block[:-1, 3 * i], block[:-1, 3 * i + 1], block[:-1, 3 * n_c + n_b + i] = np.cos(phi), np.sin(phi), -1.0
+        block[-1, 3 * n_c + n_b + i], block[-1, 3 * i + 2] = 1.0, -mu
     # equilibrium at rest: A F + B tau = -G g (each row scaled to unit norm: forces and moments mix)
-    A_eq = np.hstack([matrices.A, matrices.B])
+    A_eq = np.hstack([matrices.A, matrices.B, np.zeros((matrices.A.shape[0], n_c))])
     b_eq = -matrices.G @ np.asarray(gravity, dtype=float)
     scale = np.linalg.norm(A_eq, axis=1)
     scale[scale == 0.0] = 1.0
     limit = None if math.isinf(tau_max) else tau_max
-    bounds = [(None, None), (None, None), (0.0, None)] * n_c + [(-limit if limit else None, limit)] * n_b
-    res = linprog(np.zeros(n_x), A_ub=rows, b_ub=np.zeros(rows.shape[0]), A_eq=A_eq / scale[:, None],
-                  b_eq=b_eq / scale, bounds=bounds, method="highs")
+    bounds = ([(None, None), (None, None), (0.0, None)] * n_c + [(-limit if limit else None, limit)] * n_b
+              + [(0.0, None)] * n_c)
+    cost = np.concatenate([np.zeros(3 * n_c + n_b), np.ones(n_c) if least else np.zeros(n_c)])
+    res = linprog(cost, A_ub=rows, b_ub=np.zeros(rows.shape[0]), A_eq=A_eq / scale[:, None], b_eq=b_eq / scale,
+                  bounds=bounds, method="highs")
     if res.status == 2:
         return None
     if res.status != 0:
         raise RuntimeError(f"stance feasibility problem not solved: {res.message}")
-    return AdmissibleForces(res.x[:3 * n_c].reshape(n_c, 3), res.x[3 * n_c:])
+    return res.x
+
+
+def admissible_forces(matrices: StanceMatrices, gravity, mu: float, tau_max: float,
+                      n_facets: int = N_FACETS) -> AdmissibleForces | None:
+    r"""Admissible contact forces and brake torques holding the rover under ``gravity`` (None if there are none).
+
+    Solves the feasibility problem of the module docstring with :func:`scipy.optimize.linprog` (HiGHS) and
+    returns a set with the least total tangential force in the pyramid norm s_i of T_i (so no large
+    self-equilibrated friction forces). While the stance is statically indeterminate the set is not unique, and
+    it is not the distribution a compliant rover takes; at the friction stance angle it is nearly determinate.
+
+    .. math:: \min \sum_i s_i \quad\text{s.t.}\quad A F + B \tau = -G \mathbf g, \quad N_i \ge 0, \quad
+              \hat d_k \cdot T_i \le s_i \le \mu N_i, \quad |\tau_i| \le \tau_{max}
+
+    Examples
+    --------
+    The two-point box of :class:`StanceMatrices` on a 30 deg slope needs friction tan 30 deg = 0.577; with
+    enough of it the two points share the weight and the downhill pull m g sin 30 deg:
+
+    >>> m = StanceMatrices(G=[[1.0, 0, 0], [0, 0, 1.0], [0, 0, 0]],
+    ...                    A=[[1, 0, 0, 1, 0, 0], [0, 0, 1, 0, 0, 1], [0, 0, 1.0, 0, 0, -1.0]], B=np.zeros((3, 2)))
+    >>> g = 9.81 * np.array([-math.sin(math.radians(30)), 0.0, -math.cos(math.radians(30))])
+    >>> admissible_forces(m, g, 0.5, math.inf) is None
+    True
+    >>> f = admissible_forces(m, g, 0.6, math.inf).forces
+    >>> round(float(f[:, 0].sum()), 6), round(float(f[:, 2].sum()), 6), round(float(np.abs(f[:, 1]).max()), 6)
+    (4.905, 8.495709, 0.0)
+    """
+    _check(mu, tau_max, n_facets)
+    x = _solve(matrices, gravity, mu, tau_max, n_facets, least=True)
+    if x is None:
+        return None
+    n_c, n_b = matrices.n_contacts, matrices.B.shape[1]
+    return AdmissibleForces(x[:3 * n_c].reshape(n_c, 3), x[3 * n_c:3 * n_c + n_b])
 
 
 def _gravity(g, angle, downhill):
@@ -293,7 +312,7 @@ def friction_stance_angle(matrices: StanceMatrices, g: float, downhill, mu: floa
         raise ValueError(f"start angle must be in [0, pi/2) rad, got {start!r}")
 
     def held(angle):
-        return admissible_forces(matrices, _gravity(g, angle, d), mu, tau_max, n_facets) is not None
+        return _solve(matrices, _gravity(g, angle, d), mu, tau_max, n_facets, least=False) is not None
 
     if held(start):
         lo = start
