@@ -2,6 +2,8 @@
 
 Prints the real-time factor (simulated time / wall time), right-hand-side evaluations and their mean cost,
 and, as the baseline run in the same process, the same scenario with the steady-state soil (no soil states).
+``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
+Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples).
 Then profiles a short rheological run and says where the time goes (tottime summed by package: terra, mbs
 generated code, mbs, rovers, scipy integrator, numpy).
 
@@ -71,8 +73,8 @@ def main(argv=None):
         wall = time.perf_counter() - t0
         rows.append((label, raw, result, wall))
         print(f"{label:32s} status {result.status:10s} sim {result.sim_time:6.2f} s  wall {wall:7.2f} s  "
-              f"real-time factor {result.sim_time / wall:6.3f}  nfev {raw.nfev:7d}  "
-              f"{1e3 * raw.wall_time / max(raw.nfev, 1):.2f} ms per RHS (incl. solver)  "
+              f"real-time factor {result.sim_time / wall:6.3f}  nfev {raw.nfev:6d}  n_rhs {raw.n_rhs:6d}  "
+              f"{1e3 * raw.wall_time / max(raw.nfev, 1):.2f} ms per step RHS (incl. solver, Jacobians)  "
               f"distance {result.series['x'][-1]:.3f} m", flush=True)
     (_, _, _, w_rh), (_, _, _, w_ss) = rows
     print(f"ratio wall(rheological) / wall(steady-state) = {w_rh / w_ss:.2f}")
