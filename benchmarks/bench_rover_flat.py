@@ -1,7 +1,9 @@
 """Benchmark: MER ``flat`` on dry sand with the rheological soil states, 20 s simulated (issue 5).
 
 Prints the real-time factor (simulated time / wall time), right-hand-side evaluations and their mean cost,
-and, as the baseline run in the same process, the same scenario with the steady-state soil (no soil states).
+and, as the baselines run in the same process, the same scenario with the steady-state soil (no soil states)
+and the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
+state: the solver path before the speed-ups, same results to the solver's tolerance).
 ``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
 Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples).
 Then profiles a short rheological run and says where the time goes (tottime summed by package: terra, mbs
@@ -23,10 +25,14 @@ from rovers.scenario_setup import finish, setup
 from rovers.simulation import run
 
 
-def timed_run(duration: float, rheology: bool, progress=None):
+def timed_run(duration: float, rheology: bool, progress=None, reference=False):
+    """One run; ``reference``: without the carried Jacobian and the batched loads (RunSpec.carry_jacobian,
+    RunSpec.batched_loads False), the path before these speed-ups."""
     cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=duration,
                          rheology=rheology)
     spec, context = setup(cfg)
+    if reference:
+        spec.carry_jacobian = spec.batched_loads = False
     raw = run(spec, progress=progress)
     result = finish(cfg, spec, context, raw)
     return raw, result
@@ -67,17 +73,22 @@ def main(argv=None):
     args = parser.parse_args(argv)
     timed_run(0.1, rheology=True)  # warm-up: load the cached derivation, compile
     rows = []
-    for label, rheology in (("rheological soil (benchmark)", True), ("steady-state soil (baseline)", False)):
+    for label, rheology, reference in (("rheological soil (benchmark)", True, False),
+                                       ("steady-state soil (baseline)", False, False),
+                                       ("rheological, reference path", True, True)):
         t0 = time.perf_counter()
-        raw, result = timed_run(args.duration, rheology, progress=sys.stderr)
+        raw, result = timed_run(args.duration, rheology, progress=sys.stderr, reference=reference)
         wall = time.perf_counter() - t0
         rows.append((label, raw, result, wall))
         print(f"{label:32s} status {result.status:10s} sim {result.sim_time:6.2f} s  wall {wall:7.2f} s  "
               f"real-time factor {result.sim_time / wall:6.3f}  nfev {raw.nfev:6d}  n_rhs {raw.n_rhs:6d}  "
               f"{1e3 * raw.wall_time / max(raw.nfev, 1):.2f} ms per step RHS (incl. solver, Jacobians)  "
               f"distance {result.series['x'][-1]:.3f} m", flush=True)
-    (_, _, _, w_rh), (_, _, _, w_ss) = rows
+    (_, raw_rh, res_rh, w_rh), (_, _, _, w_ss), (_, raw_ref, res_ref, w_ref) = rows
     print(f"ratio wall(rheological) / wall(steady-state) = {w_rh / w_ss:.2f}")
+    print(f"ratio wall(reference path) / wall(rheological) = {w_ref / w_rh:.2f} (reference: a fresh FD Jacobian "
+          f"at every chunk start, contacts state by state; n_rhs {raw_ref.n_rhs} vs {raw_rh.n_rhs}; distance "
+          f"{res_ref.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m)")
     total, parts = where_time_goes(args.profile_duration)
     print(f"\nprofile of a {args.profile_duration:g} s rheological run: {total:.1f} s of tottime")
     for key, value in parts[:14]:

@@ -90,6 +90,12 @@ class RunSpec:
     track_slide : bool
         Stop with ``slid`` when every loaded wheel slides downhill (tilt table), checked after ``slide_after`` s (the
         uphill-wheel lift-off too).
+    carry_jacobian : bool
+        Start each chunk's stiff solver from the last Jacobian of the chunk before (:class:`mbs.simulate.
+        JacobianCache`); False: a fresh finite-difference Jacobian at every chunk start (the reference).
+    batched_loads : bool
+        Evaluate the contacts of a Jacobian's finite-difference columns, and of a chunk's output samples, in one
+        call of 6 m wheels (``loads.many``); False: one call per state (the reference). Both give the same loads.
 
     Examples
     --------
@@ -140,6 +146,8 @@ class RunSpec:
     track_slide: bool = False
     slide_after: float = 0.0
     on_chunk: object = None
+    carry_jacobian: bool = True
+    batched_loads: bool = True
 
 
 @dataclass
@@ -280,7 +288,8 @@ def _loads_function(spec: RunSpec):
                 for k, st in enumerate(states)]
 
     loads.deadline = deadline
-    loads.many = many
+    if spec.batched_loads:
+        loads.many = many
     return loads
 
 
@@ -376,7 +385,7 @@ def run(spec: RunSpec, progress=None) -> RunOutput:
 
     loads = _loads_function(spec)
     # the stiff solver of each chunk starts from the last Jacobian of the one before (mbs.simulate.JacobianCache)
-    jacobian = JacobianCache()
+    jacobian = JacobianCache() if spec.carry_jacobian else None
     names, z = _extra(spec)
     sys0 = spec.rover.system
     q, u = np.asarray(spec.q0, dtype=float), np.asarray(spec.u0, dtype=float)

@@ -111,3 +111,24 @@ def test_batched_output_samples_equal_single_evaluations():
         assert len(L.outputs) == 30
         for key, value in L.outputs.items():
             assert res.outputs[key][k] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+
+
+def test_fast_path_run_matches_the_reference_path():
+    """A rheological MER flat run with the carried Jacobian and batched loads against the reference path (fresh
+    Jacobian at every chunk start, contacts state by state): the same trajectory to the solver's tolerance, and
+    fewer right-hand-side evaluations."""
+    cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=3.0, rheology=True)
+    runs = []
+    for fast in (True, False):
+        spec, _ = setup(cfg)
+        spec.carry_jacobian = spec.batched_loads = fast
+        runs.append(run(spec))
+    fast, ref = runs
+    assert fast.status == ref.status == "completed" and fast.t.size == ref.t.size
+    assert fast.n_rhs < ref.n_rhs
+    x = fast.state_names.index("x")
+    # chassis travel and wheel loads agree to well within the rtol = 1e-3 of the runs (measured: 5e-6 and 3e-5)
+    assert abs(fast.y[x, -1] - ref.y[x, -1]) < 1e-4 * abs(ref.y[x, -1])
+    for w in ("FL", "MR", "RL"):
+        load_fast, load_ref = fast.outputs[f"normal_load_{w}"], ref.outputs[f"normal_load_{w}"]
+        assert np.max(np.abs(load_fast - load_ref)) < 1e-3 * np.max(np.abs(load_ref))
