@@ -132,3 +132,26 @@ def test_fast_path_run_matches_the_reference_path():
     for w in ("FL", "MR", "RL"):
         load_fast, load_ref = fast.outputs[f"normal_load_{w}"], ref.outputs[f"normal_load_{w}"]
         assert np.max(np.abs(load_fast - load_ref)) < 1e-3 * np.max(np.abs(load_ref))
+
+
+@pytest.mark.parametrize("scenario, rheology", [("flat", False), ("hard-ground", False), ("obstacle", False),
+                                                ("slope", True)])
+def test_batched_columns_for_every_contact_model(scenario, rheology):
+    """Steady-state soft soil, rigid ground (penalty + mu-slip), a bump, and the rheological soil on a slope:
+    moving states (random speeds, so the wheels slip, skid and slide sideways) give the same batched columns as
+    single evaluations."""
+    cfg = ScenarioConfig(rover="mer", scenario=scenario, soil="dry_sand", gravity=3.71, duration=1.0,
+                         rheology=rheology, slope=0.1 if scenario == "slope" else 0.0)
+    spec, _ = setup(cfg)
+    problem = _problem(spec)
+    _, z0 = _extra(spec)
+    y = np.concatenate([spec.q0, spec.u0, z0])
+    n_q, n_u = spec.rover.system.n_q, spec.rover.system.n_u
+    rng = np.random.default_rng(11)
+    Y = np.repeat(y[:, None], 8, axis=1)
+    Y[n_q:n_q + n_u] += 0.05 * rng.standard_normal((n_u, 8))      # chassis and wheel speeds
+    Y[:3] += 1e-3 * rng.standard_normal((3, 8))                   # chassis position: deeper or lifted
+    batched = problem.columns(1.5, Y)
+    single = np.column_stack([problem(1.5, Y[:, k].copy()) for k in range(Y.shape[1])])
+    scale = np.abs(single).max(axis=1, keepdims=True) + 1e-12
+    assert np.all(np.abs(batched - single) <= 1e-10 * scale)
