@@ -3,7 +3,8 @@
 Prints the real-time factor (simulated time / wall time), right-hand-side evaluations and their mean cost,
 and, as the baselines run in the same process, the same scenario with the steady-state soil (no soil states)
 and the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
-state: the solver path before the speed-ups, same results to the solver's tolerance).
+state: the solver path before the speed-ups, same results to the solver's tolerance); and, as a comparison, the
+rheological run with a BDF step limit of ``PROPOSED_MAX_STEP`` instead of the scenario's 0.02 s.
 ``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
 Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples).
 Then profiles a short rheological run and says where the time goes (tottime summed by package: terra, mbs
@@ -24,15 +25,20 @@ from rovers.config import ScenarioConfig
 from rovers.scenario_setup import finish, setup
 from rovers.simulation import run
 
+#: a larger BDF step limit than the scenario's 0.02 s, run as a comparison (same summary figures to 3-4 digits)
+PROPOSED_MAX_STEP = 0.1
 
-def timed_run(duration: float, rheology: bool, progress=None, reference=False):
+
+def timed_run(duration: float, rheology: bool, progress=None, reference=False, max_step=None):
     """One run; ``reference``: without the carried Jacobian and the batched loads (RunSpec.carry_jacobian,
-    RunSpec.batched_loads False), the path before these speed-ups."""
+    RunSpec.batched_loads False), the path before these speed-ups; ``max_step`` [s] replaces the scenario's."""
     cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=duration,
                          rheology=rheology)
     spec, context = setup(cfg)
     if reference:
         spec.carry_jacobian = spec.batched_loads = False
+    if max_step is not None:
+        spec.max_step = max_step
     raw = run(spec, progress=progress)
     result = finish(cfg, spec, context, raw)
     return raw, result
@@ -73,22 +79,26 @@ def main(argv=None):
     args = parser.parse_args(argv)
     timed_run(0.1, rheology=True)  # warm-up: load the cached derivation, compile
     rows = []
-    for label, rheology, reference in (("rheological soil (benchmark)", True, False),
-                                       ("steady-state soil (baseline)", False, False),
-                                       ("rheological, reference path", True, True)):
+    for label, rheology, reference, max_step in (("rheological soil (benchmark)", True, False, None),
+                                                 ("steady-state soil (baseline)", False, False, None),
+                                                 ("rheological, reference path", True, True, None),
+                                                 (f"rheological, max_step {PROPOSED_MAX_STEP:g} s", True, False,
+                                                  PROPOSED_MAX_STEP)):
         t0 = time.perf_counter()
-        raw, result = timed_run(args.duration, rheology, progress=sys.stderr, reference=reference)
+        raw, result = timed_run(args.duration, rheology, progress=sys.stderr, reference=reference, max_step=max_step)
         wall = time.perf_counter() - t0
         rows.append((label, raw, result, wall))
         print(f"{label:32s} status {result.status:10s} sim {result.sim_time:6.2f} s  wall {wall:7.2f} s  "
               f"real-time factor {result.sim_time / wall:6.3f}  nfev {raw.nfev:6d}  n_rhs {raw.n_rhs:6d}  "
               f"{1e3 * raw.wall_time / max(raw.nfev, 1):.2f} ms per step RHS (incl. solver, Jacobians)  "
               f"distance {result.series['x'][-1]:.3f} m", flush=True)
-    (_, raw_rh, res_rh, w_rh), (_, _, _, w_ss), (_, raw_ref, res_ref, w_ref) = rows
+    (_, raw_rh, res_rh, w_rh), (_, _, _, w_ss), (_, raw_ref, res_ref, w_ref), (_, _, res_ms, w_ms) = rows
     print(f"ratio wall(rheological) / wall(steady-state) = {w_rh / w_ss:.2f}")
     print(f"ratio wall(reference path) / wall(rheological) = {w_ref / w_rh:.2f} (reference: a fresh FD Jacobian "
           f"at every chunk start, contacts state by state; n_rhs {raw_ref.n_rhs} vs {raw_rh.n_rhs}; distance "
           f"{res_ref.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m)")
+    print(f"ratio wall(rheological) / wall(max_step {PROPOSED_MAX_STEP:g} s) = {w_rh / w_ms:.2f} (the scenario's "
+          f"max_step is 0.02 s; distance {res_ms.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m)")
     total, parts = where_time_goes(args.profile_duration)
     print(f"\nprofile of a {args.profile_duration:g} s rheological run: {total:.1f} s of tottime")
     for key, value in parts[:14]:
