@@ -137,7 +137,7 @@ def _sparsity(M, speeds) -> list[str]:
     return out + ["```", ""]
 
 
-def speeds_q(M):
+def coordinates_in(M):
     """The coordinate symbols (names starting with ``q_``) that occur in ``M``.
 
     Examples
@@ -146,10 +146,10 @@ def speeds_q(M):
 
     >>> from mbs.derivation import derive
     >>> from mbs.examples import double_pendulum
-    >>> speeds_q(derive(double_pendulum()).mass_matrix())
+    >>> coordinates_in(derive(double_pendulum()).mass_matrix())
     {q_elbow}
     >>> import sympy as sp
-    >>> sorted(s.name for s in speeds_q(sp.Matrix([sp.Symbol("q_a") * sp.Symbol("u_a"), sp.Symbol("m")])))
+    >>> sorted(s.name for s in coordinates_in(sp.Matrix([sp.Symbol("q_a") * sp.Symbol("u_a"), sp.Symbol("m")])))
     ['q_a']
     """
     return {s for s in M.free_symbols if s.name.startswith("q_")}
@@ -228,7 +228,7 @@ def markdown_overview(derivation: Derivation, code, *, full: bool = False, n_ent
     f_keys = [(r, 0) for r in range(n) if f[r] != 0]
     if not full:
         size = lambda k, mat: (sp.count_ops(mat[k]), k)  # noqa: E731
-        m_keys = sorted(sorted((k for k in m_keys if M[k].free_symbols & speeds_q(M)), key=lambda k: size(k, M))
+        m_keys = sorted(sorted((k for k in m_keys if M[k].free_symbols & coordinates_in(M)), key=lambda k: size(k, M))
                         [:n_entries])
     if not full:  # f of the 3D rovers is tens of kB per entry: only the shortest ones (all: --latex)
         f_keys = sorted(sorted(f_keys, key=lambda k: (sp.count_ops(f[k]), k))[:n_entries])
