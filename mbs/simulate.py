@@ -296,15 +296,22 @@ class _Problem:
             points = s._points_world(ws, q, R, u_ext)
         return State(t, q, u, y[n_q + s.n_u:], points, qp, up), R, ap, qjl, qpl, u_ext
 
-    def _finish(self, t, kin, L, point_jacobians):
+    def _finish(self, t, kin, L, point_jacobians, mechanics=None):
         """dy/dt from the kinematics ``kin`` and the loads L (``point_jacobians``: the points buffer the loads'
-        point forces act through: the workspace itself, or a copy for a batch)."""
+        point forces act through: the workspace itself, or a copy for a batch). ``mechanics``: a list, empty to
+        keep copies of this state's M and f (without loads) in it, or holding those of a state with the same
+        q and u to reuse."""
         self.n_eval += 1
         s, ws = self.s, self.s._ws_rhs
         state, R, ap, qjl, qpl, u_ext = kin
         q, u, up = state.q, state.u, state.up
-        ws.eom(qjl, qpl, u_ext.tolist())
-        M, f = s._mass_and_forcing(ws, R, u, up, ap)
+        if mechanics:
+            M, f = mechanics[0].copy(), mechanics[1].copy()
+        else:
+            ws.eom(qjl, qpl, u_ext.tolist())
+            M, f = s._mass_and_forcing(ws, R, u, up, ap)
+            if mechanics is not None:
+                mechanics.extend((M.copy(), f.copy()))
         if L is not None and (L.point_force is not None or L.point_torque is not None or L.joint_torque):
             f = f + s._load_forces(point_jacobians, R, L.point_force, L.point_torque, L.joint_torque)
         try:
@@ -365,15 +372,24 @@ class _Problem:
             for k in range(Y.shape[1]):
                 out[:, k] = self(t, Y[:, k])
             return out
-        ws = self.s._ws_rhs
-        kins, jacobians = [], []
+        ws, n_qu = self.s._ws_rhs, self.s.n_q + self.s.n_u
+        kins, jacobians, mechanics = [], [], []
         for k in range(Y.shape[1]):
-            kins.append(self._kinematics(t, Y[:, k], ws))
+            y = Y[:, k]
+            if k and np.array_equal(y[:n_qu], Y[:n_qu, k - 1]):
+                # the same q and u as the column before (an extra state perturbed): its kinematics, M and f
+                st, *rest = kins[-1]
+                kins.append((State(t, st.q, st.u, y[n_qu:], st.points, st.qp, st.up), *rest))
+                jacobians.append(jacobians[-1])
+                mechanics.append(mechanics[-1])
+                continue
+            kins.append(self._kinematics(t, y, ws))
             # the point Jacobians of this column, for its point loads after the batch (the buffer is reused)
             jacobians.append(_PointJacobians(ws.P_J.copy(), ws.P_Jw.copy(), ws.P_C.copy()))
+            mechanics.append([])
         loads = many([kin[0] for kin in kins])
         for k, (kin, L) in enumerate(zip(kins, loads)):
-            out[:, k] = self._finish(t, kin, L, jacobians[k])
+            out[:, k] = self._finish(t, kin, L, jacobians[k], mechanics[k])
         return out
 
 
