@@ -506,7 +506,10 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     q0, u0 : array_like
         Initial coordinates and speeds (``system.q_names``, ``system.u_names``; unit quaternion if floating).
     loads : callable ``loads(t, state: State) -> Loads``, optional
-        External loads, joint torques, extra-state derivatives and outputs (module docstring).
+        External loads, joint torques, extra-state derivatives and outputs (module docstring). It may carry a
+        batched form ``loads.many(states, outputs=False) -> list of Loads`` (each State with its own time; the
+        outputs only when asked for), which must give the loads of the single calls: then the finite-difference
+        columns of a stiff solver's Jacobian and the output samples get their loads from one call each.
     z0, extra_names : sequences, optional
         Initial values and names of extra states appended to [q, u].
     prescribed : mapping joint name -> callable ``t -> (value, rate, acceleration)``

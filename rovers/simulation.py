@@ -13,6 +13,12 @@ State vector y = [q, u, x_I (6 PI integrators), ground states (6 x n_g)]. In eac
 3. the drive (:mod:`rovers.drive`) gives the motor torque on each spin joint from the PI speed loop;
 4. mbs adds J^T F for the contact loads and B^T tau for the motor torques and solves M u' = f.
 
+The finite-difference columns of the stiff solver's Jacobian (n + 1 states each) and a chunk's output samples
+go through the contact model in one batched call (``loads.many``: 6 m wheels at once; the wheels do not
+interact), and each chunk's solver starts from the last Jacobian of the chunk before
+(:class:`mbs.simulate.JacobianCache`); ``RunSpec.batched_loads`` and ``RunSpec.carry_jacobian`` switch both off
+(the reference path).
+
 Stop conditions (status of :class:`rovers.result.RoverResult`):
 ``tipped_over`` — the chassis tilts more than ``RunSpec.max_tilt`` from the table normal, or an uphill wheel
 carries less than 1 % of the mean wheel load (the six-wheel stance is lost); ``immobile`` — over the last
