@@ -209,34 +209,49 @@ def _check(mu, tau_max, n_facets):
 
 
 def _solve(matrices: StanceMatrices, gravity, mu: float, tau_max: float, n_facets: int, least: bool):
-    """The LP: variables F (3 n_c), tau (n_b), s (n_c); minimise sum s (``least``) or find any feasible point."""
+    """The LP in x = [F (3 n_c), tau (n_b)] (feasibility) or x = [F, tau, s (n_c)] minimising sum s (``least``).
+
+    Returns x, or None when infeasible. HiGHS's dual simplex is tried first, its interior-point method if the
+    simplex ends undecided (it may, right at the boundary of the feasible angles).
+    """
     from scipy.optimize import linprog
 
     n_c, n_b = matrices.n_contacts, matrices.B.shape[1]
-    n_x = 4 * n_c + n_b
+    n_s = n_c if least else 0
+    n_x = 3 * n_c + n_b + n_s
     phi = 2.0 * math.pi * np.arange(int(n_facets)) / int(n_facets)
-    rows = np.zeros((n_c * (phi.size + 1), n_x))
+    rows = []
     for i in range(n_c):
-        block = rows[i * (phi.size + 1):(i + 1) * (phi.size + 1)]
-        # circumscribed friction pyramid: d_k . T_i <= s_i <= mu N_i
-        block[:-1, 3 * i], block[:-1, 3 * i + 1], block[:-1, 3 * n_c + n_b + i] = np.cos(phi), np.sin(phi), -1.0
-        block[-1, 3 * n_c + n_b + i], block[-1, 3 * i + 2] = 1.0, -mu
+        block = np.zeros((phi.size, n_x))
+        block[:, 3 * i], block[:, 3 * i + 1] = np.cos(phi), np.sin(phi)
+        if least:
+            # circumscribed friction pyramid through its norm s_i: d_k . T_i <= s_i <= mu N_i
+            block[:, 3 * n_c + n_b + i] = -1.0
+            cap = np.zeros(n_x)
+            cap[3 * n_c + n_b + i], cap[3 * i + 2] = 1.0, -mu
+            rows += [block, cap[None]]
+        else:
+            # circumscribed friction pyramid: d_k . T_i - mu N_i <= 0
+            block[:, 3 * i + 2] = -mu
+            rows.append(block)
+    A_ub = np.vstack(rows)
     # equilibrium at rest: A F + B tau = -G g (each row scaled to unit norm: forces and moments mix)
-    A_eq = np.hstack([matrices.A, matrices.B, np.zeros((matrices.A.shape[0], n_c))])
+    A_eq = np.hstack([matrices.A, matrices.B, np.zeros((matrices.A.shape[0], n_s))])
     b_eq = -matrices.G @ np.asarray(gravity, dtype=float)
     scale = np.linalg.norm(A_eq, axis=1)
     scale[scale == 0.0] = 1.0
     limit = None if math.isinf(tau_max) else tau_max
     bounds = ([(None, None), (None, None), (0.0, None)] * n_c + [(-limit if limit else None, limit)] * n_b
-              + [(0.0, None)] * n_c)
-    cost = np.concatenate([np.zeros(3 * n_c + n_b), np.ones(n_c) if least else np.zeros(n_c)])
-    res = linprog(cost, A_ub=rows, b_ub=np.zeros(rows.shape[0]), A_eq=A_eq / scale[:, None], b_eq=b_eq / scale,
-                  bounds=bounds, method="highs")
-    if res.status == 2:
-        return None
-    if res.status != 0:
-        raise RuntimeError(f"stance feasibility problem not solved: {res.message}")
-    return res.x
+              + [(0.0, None)] * n_s)
+    cost = np.concatenate([np.zeros(3 * n_c + n_b), np.ones(n_s)])
+    for method in ("highs-ds", "highs-ipm"):
+        res = linprog(cost, A_ub=A_ub, b_ub=np.zeros(A_ub.shape[0]), A_eq=A_eq / scale[:, None],
+                      b_eq=b_eq / scale, bounds=bounds, method=method)
+        if res.status == 2:
+            return None
+        if res.status == 0:
+            return res.x
+    raise RuntimeError(f"stance feasibility problem not solved: {res.message}")
 
 
 def admissible_forces(matrices: StanceMatrices, gravity, mu: float, tau_max: float,
