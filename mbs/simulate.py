@@ -10,10 +10,10 @@ du/dt:
 
 .. math:: M(q)\\,\\dot u = f(q, u, t) + J_P(q)^T F_P + B^T \\tau
 
-The step loop drives a scipy ``OdeSolver`` (``DOP853``, ``RK45``, ``Radau``, ``BDF``, ``LSODA``) directly, the
-way ``solve_ivp`` does, so that a failure inside the right-hand side (a singular mass matrix, a non-finite
-derivative, a ValueError from a soil model) ends the run with ``status = -1`` and keeps every step computed so
-far. Events follow the ``solve_ivp`` convention (``event(t, y) -> float``, ``terminal``, ``direction``).
+The step loop (:mod:`mbs.stepping`) drives a scipy ``OdeSolver`` (``DOP853``, ``RK45``, ``Radau``, ``BDF``,
+``LSODA``) directly, the way ``solve_ivp`` does, so that a failure inside the right-hand side (a singular mass
+matrix, a non-finite derivative, a ValueError from a soil model) ends the run with ``status = -1`` and keeps
+every step computed so far. Events follow the ``solve_ivp`` convention (``event(t, y) -> float``, ``terminal``, ``direction``).
 
 Symbol table
 ------------
@@ -34,16 +34,13 @@ from dataclasses import dataclass, field
 from typing import Callable, Mapping
 
 import numpy as np
-from scipy import integrate
 
+from .jacobian import JacobianCache
 from .quaternion import to_euler, rotation_matrix
+from .stepping import _HUGE, _METHODS, _RhsFailure, integrate_steps
 from .system import PointState, System, solve_spd
 
 __all__ = ["Loads", "State", "Event", "SimulationResult", "JacobianCache", "simulate", "constant", "rhs_function"]
-
-_METHODS = {"DOP853": integrate.DOP853, "RK45": integrate.RK45, "RK23": integrate.RK23,
-            "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
-
 
 @dataclass(frozen=True)
 class State:
@@ -227,13 +224,7 @@ def constant(value: float) -> Callable[[float], tuple[float, float, float]]:
 
 _EMPTY_LIST: list = []
 _EMPTY = np.zeros(0)
-_HUGE = 1e100  # stands in for a non-finite derivative (see _Problem.evaluate)
 _MAX_BAD = 60  # non-finite evaluations without an accepted step before the run is stopped
-_MAX_TINY_STEPS = 50  # consecutive accepted steps shorter than 1e-13 s before the run is stopped
-
-
-class _RhsFailure(RuntimeError):
-    pass
 
 
 @dataclass(frozen=True)
@@ -393,73 +384,6 @@ class _Problem:
         return out
 
 
-class JacobianCache:
-    """The last finite-difference Jacobian of a stiff solver (BDF, Radau), handed on from one :func:`simulate`
-    call to the next.
-
-    A run integrated in chunks (:func:`rovers.simulation.run`) starts a new solver in each chunk; without the cache
-    each start computes a fresh Jacobian by finite differences (n + 1 right-hand sides). With it, a solver starts
-    from the Jacobian its predecessor computed last. The Jacobian only feeds the solver's Newton iteration: a
-    stale one costs at most a Newton convergence failure, after which the solver asks for (and gets) a fresh
-    one, so the accuracy of the solution is still set by ``rtol``, ``atol``. The finite differences are scipy's
-    (``num_jac``, the same as the solvers' own, step factors carried over as well).
-
-    Attributes
-    ----------
-    J : ndarray (n, n) or None
-        Last Jacobian computed; None before the first.
-    factor : ndarray (n,) or None
-        Step factors of the finite differences (scipy's ``num_jac``).
-    computed, reused : int
-        Jacobians computed by finite differences; solver starts that took ``J`` instead.
-
-    Examples
-    --------
-    The pendulum integrated with BDF in two pieces: the second start reuses the first piece's last Jacobian,
-    and the solution matches the run in one piece to the tolerance:
-
-    >>> import mbs.examples as ex
-    >>> system = ex.pendulum_system()
-    >>> cache = JacobianCache()
-    >>> a = simulate(system, (0.0, 0.5), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10, jacobian_cache=cache)
-    >>> b = simulate(system, (0.5, 1.0), a.y[:1, -1], a.y[1:, -1], method="BDF", rtol=1e-8, atol=1e-10,
-    ...              jacobian_cache=cache)
-    >>> whole = simulate(system, (0.0, 1.0), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10)
-    >>> cache.reused, cache.J.shape, bool(np.allclose(b.y[:, -1], whole.y[:, -1], atol=1e-6))
-    (1, (2, 2), True)
-    """
-
-    def __init__(self):
-        self.J = None
-        self.factor = None
-        self.computed = 0
-        self.reused = 0
-
-    def __repr__(self):
-        shape = None if self.J is None else self.J.shape
-        return f"JacobianCache(J.shape={shape}, computed={self.computed}, reused={self.reused})"
-
-    def function(self, problem, n: int, atol):
-        """The ``jac(t, y)`` for a new solver of ``problem`` (n states): its first call (the solver's start)
-        returns the cached J, every later call (a Newton failure) finite differences."""
-        from scipy.integrate._ivp.common import num_jac  # the solvers' own finite differences
-
-        start = [True]
-
-        def jac(t, y):
-            if start[0]:
-                start[0] = False
-                if self.J is not None and self.J.shape == (n, n):
-                    self.reused += 1
-                    return self.J
-            f = problem(t, y)
-            self.J, self.factor = num_jac(problem.columns, t, y, f, atol, self.factor)
-            self.computed += 1
-            return self.J
-
-        return jac
-
-
 def rhs_function(system: System, *, loads=None, prescribed=None, extra_names=()):
     """The right-hand side ``fun(t, y) -> dy/dt`` that :func:`simulate` integrates (for ``solve_ivp`` directly).
 
@@ -556,8 +480,8 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
     problem.max_steps = max_steps
     with np.errstate(over="ignore", invalid="ignore"):  # trial stages may overflow; handled in _Problem
-        ts, ys, t_events, status, message, solver = _integrate(problem, t0, t1, y0, method, options, events,
-                                                               t_eval)
+        ts, ys, t_events, status, message, solver = integrate_steps(problem, t0, t1, y0, method, options,
+                                                                    events, t_eval)
     t_arr = np.array(ts)
     y_arr = np.array(ys).T.reshape(y0.size, t_arr.size)
     out = _outputs(problem, t_arr, y_arr) if outputs and t_arr.size else {}
@@ -566,103 +490,6 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         nfev=int(solver.nfev), njev=int(getattr(solver, "njev", 0)), nlu=int(getattr(solver, "nlu", 0)),
         t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out, n_rhs=problem.n_eval,
     )
-
-
-def _events_in_step(events, g_old, t_old, t_new, y_new, dense, t_events):
-    """Zero crossings of the events within one accepted step (brentq on the dense output).
-
-    Records the event times in ``t_events`` (up to the first terminal one), updates ``g_old`` and returns
-    (time, name) of the first terminal event, or None.
-    """
-    found = []
-    for i, e in enumerate(events):
-        g_new = float(e.function(t_new, y_new))
-        crossed = (g_old[i] < 0 <= g_new or g_old[i] > 0 >= g_new) and g_old[i] != g_new
-        rising = g_new > g_old[i]
-        if crossed and (e.direction == 0 or (e.direction > 0) == rising):
-            from scipy.optimize import brentq  # imported on first use (slow import)
-
-            found.append((brentq(lambda tt: e.function(tt, dense(tt)), t_old, t_new, xtol=1e-12), e))
-        g_old[i] = g_new
-    t_stop = None
-    for t_root, e in sorted(found, key=lambda x: x[0]):
-        t_events[e.name].append(t_root)
-        if e.terminal:
-            t_stop = (t_root, e.name)
-            break
-    return t_stop
-
-
-class _NoSolver:
-    """Stands in for a solver whose construction failed (its first right-hand side raised)."""
-
-    nfev = njev = nlu = 0
-
-
-def _integrate(problem, t0, t1, y0, method, options, events, t_eval):
-    try:  # the solver evaluates the right-hand side once when it is built: a failure there is a stop, too
-        solver = _METHODS[method](problem, t0, y0, t1, **options)
-    except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-        return ([t0], [y0.copy()], {e.name: [] for e in events}, -1,
-                f"stopped at t = {t0:.6g} s: {type(exc).__name__}: {exc}", _NoSolver())
-    ts, ys, eval_i = [], [], 0
-    if t_eval is None:
-        ts.append(t0)
-        ys.append(y0.copy())
-    elif t_eval.size and t_eval[0] == t0:
-        ts.append(t0)
-        ys.append(y0.copy())
-        eval_i = 1
-    t_events = {e.name: [] for e in events}
-    g_old = [float(e.function(t0, y0)) for e in events]
-    status, message, tiny, n_steps = None, "", 0, 0
-    while status is None:
-        t_old = solver.t
-        try:
-            msg = solver.step()
-        except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
-            status, message = -1, f"stopped at t = {t_old:.6g} s: {type(exc).__name__}: {exc}"
-            break
-        if solver.status == "failed":
-            status, message = -1, f"solver failed at t = {solver.t:.6g} s: {msg}"
-            if problem.non_finite:
-                message += (f" (non-finite state derivatives in {len(problem.non_finite)} evaluations, "
-                            f"first at t = {problem.non_finite[0]:.6g} s)")
-            break
-        t_new, y_new = solver.t, solver.y.copy()
-        problem.bad_in_step = 0
-        n_steps += 1
-        if n_steps > problem.max_steps:
-            status, message = -1, (f"stopped after {problem.max_steps} steps at t = {t_new:.6g} s (mean step "
-                                   f"{(t_new - t0) / n_steps:.3g} s): integration stalled; try looser atol, "
-                                   "another method or a larger max_steps")
-            break
-        tiny = tiny + 1 if t_new - t_old <= 1e-13 * max(1.0, abs(t_new)) else 0
-        if tiny > _MAX_TINY_STEPS:
-            status, message = -1, f"step size collapsed at t = {t_new:.6g} s ({tiny} steps below 1e-13 s)"
-            if problem.non_finite:
-                message += (f"; non-finite state derivatives in {len(problem.non_finite)} evaluations, "
-                            f"first at t = {problem.non_finite[0]:.6g} s")
-            break
-        if not np.all(np.abs(y_new) < _HUGE * 1e-50):
-            status, message = -1, f"diverged at t = {t_new:.6g} s: a state exceeded 1e50 or is not finite"
-            break
-        dense = solver.dense_output() if (events or t_eval is not None) else None
-        t_stop = _events_in_step(events, g_old, t_old, t_new, y_new, dense, t_events)
-        if t_stop is not None:
-            t_new, y_new = t_stop[0], dense(t_stop[0])
-            status, message = 1, f"terminal event '{t_stop[1]}' at t = {t_new:.6g} s"
-        elif solver.status == "finished":
-            status, message = 0, "reached the end of t_span"
-        if t_eval is None:
-            ts.append(t_new)
-            ys.append(y_new)
-        else:
-            while eval_i < t_eval.size and t_eval[eval_i] <= t_new:
-                ts.append(t_eval[eval_i])
-                ys.append(dense(t_eval[eval_i]) if t_eval[eval_i] != t_new else y_new)
-                eval_i += 1
-    return ts, ys, t_events, status, message, solver
 
 
 def _output_loads(problem: _Problem, t, y):

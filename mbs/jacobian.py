@@ -1,0 +1,88 @@
+"""The finite-difference Jacobian of a stiff solver, carried from one integration piece to the next.
+
+A run integrated in chunks starts a new BDF or Radau solver in each chunk, and each start would compute a fresh
+Jacobian by finite differences (n + 1 right-hand sides, or one batched call of the columns). :class:`JacobianCache`
+hands the last one on. The differences are scipy's own (``num_jac``, the routine its solvers use).
+
+Symbol table
+------------
+======  ==============  ================================================  ==========
+symbol  Python name     meaning                                           SI unit
+======  ==============  ================================================  ==========
+J       ``J``           d(dy/dt)/dy, finite differences                   1/s (mixed)
+n       ``n``           number of states                                  1
+======  ==============  ================================================  ==========
+"""
+from __future__ import annotations
+
+import numpy as np  # noqa: F401  (used by the doctest)
+
+__all__ = ["JacobianCache"]
+
+
+class JacobianCache:
+    """The last finite-difference Jacobian of a stiff solver (BDF, Radau), handed on from one :func:`simulate`
+    call to the next.
+
+    A run integrated in chunks (:func:`rovers.simulation.run`) starts a new solver in each chunk; without the cache
+    each start computes a fresh Jacobian by finite differences (n + 1 right-hand sides). With it, a solver starts
+    from the Jacobian its predecessor computed last. The Jacobian only feeds the solver's Newton iteration: a
+    stale one costs at most a Newton convergence failure, after which the solver asks for (and gets) a fresh
+    one, so the accuracy of the solution is still set by ``rtol``, ``atol``. The finite differences are scipy's
+    (``num_jac``, the same as the solvers' own, step factors carried over as well).
+
+    Attributes
+    ----------
+    J : ndarray (n, n) or None
+        Last Jacobian computed; None before the first.
+    factor : ndarray (n,) or None
+        Step factors of the finite differences (scipy's ``num_jac``).
+    computed, reused : int
+        Jacobians computed by finite differences; solver starts that took ``J`` instead.
+
+    Examples
+    --------
+    The pendulum integrated with BDF in two pieces: the second start reuses the first piece's last Jacobian,
+    and the solution matches the run in one piece to the tolerance:
+
+    >>> import mbs.examples as ex
+    >>> from mbs.simulate import simulate
+    >>> system = ex.pendulum_system()
+    >>> cache = JacobianCache()
+    >>> a = simulate(system, (0.0, 0.5), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10, jacobian_cache=cache)
+    >>> b = simulate(system, (0.5, 1.0), a.y[:1, -1], a.y[1:, -1], method="BDF", rtol=1e-8, atol=1e-10,
+    ...              jacobian_cache=cache)
+    >>> whole = simulate(system, (0.0, 1.0), [0.3], [0.0], method="BDF", rtol=1e-8, atol=1e-10)
+    >>> cache.reused, cache.J.shape, bool(np.allclose(b.y[:, -1], whole.y[:, -1], atol=1e-6))
+    (1, (2, 2), True)
+    """
+
+    def __init__(self):
+        self.J = None
+        self.factor = None
+        self.computed = 0
+        self.reused = 0
+
+    def __repr__(self):
+        shape = None if self.J is None else self.J.shape
+        return f"JacobianCache(J.shape={shape}, computed={self.computed}, reused={self.reused})"
+
+    def function(self, problem, n: int, atol):
+        """The ``jac(t, y)`` for a new solver of ``problem`` (n states): its first call (the solver's start)
+        returns the cached J, every later call (a Newton failure) finite differences."""
+        from scipy.integrate._ivp.common import num_jac  # the solvers' own finite differences
+
+        start = [True]
+
+        def jac(t, y):
+            if start[0]:
+                start[0] = False
+                if self.J is not None and self.J.shape == (n, n):
+                    self.reused += 1
+                    return self.J
+            f = problem(t, y)
+            self.J, self.factor = num_jac(problem.columns, t, y, f, atol, self.factor)
+            self.computed += 1
+            return self.J
+
+        return jac
