@@ -4,7 +4,8 @@ Prints the real-time factor (simulated time / wall time), right-hand-side evalua
 and, as the baselines run in the same process, the same scenario with the steady-state soil (no soil states)
 and the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
 state: the solver path before the speed-ups, same results to the solver's tolerance); and, as a comparison, the
-rheological run with a BDF step limit of ``PROPOSED_MAX_STEP`` instead of the scenario's 0.02 s.
+rheological run with the BDF step limit of ``PREVIOUS_MAX_STEP`` (0.02 s, the scenario's before it became 0.1 s:
+the same distance, slip and sinkage to 4-5 digits).
 ``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
 Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples).
 Then profiles a short rheological run and says where the time goes (tottime summed by package: terra, mbs
@@ -26,7 +27,7 @@ from rovers.scenario_setup import finish, setup
 from rovers.simulation import run
 
 #: a larger BDF step limit than the scenario's 0.02 s, run as a comparison (same summary figures to 3-4 digits)
-PROPOSED_MAX_STEP = 0.1
+PREVIOUS_MAX_STEP = 0.02  # s
 
 
 def timed_run(duration: float, rheology: bool, progress=None, reference=False, max_step=None):
@@ -82,8 +83,8 @@ def main(argv=None):
     for label, rheology, reference, max_step in (("rheological soil (benchmark)", True, False, None),
                                                  ("steady-state soil (baseline)", False, False, None),
                                                  ("rheological, reference path", True, True, None),
-                                                 (f"rheological, max_step {PROPOSED_MAX_STEP:g} s", True, False,
-                                                  PROPOSED_MAX_STEP)):
+                                                 (f"rheological, max_step {PREVIOUS_MAX_STEP:g} s", True, False,
+                                                  PREVIOUS_MAX_STEP)):
         t0 = time.perf_counter()
         raw, result = timed_run(args.duration, rheology, progress=sys.stderr, reference=reference, max_step=max_step)
         wall = time.perf_counter() - t0
@@ -97,8 +98,9 @@ def main(argv=None):
     print(f"ratio wall(reference path) / wall(rheological) = {w_ref / w_rh:.2f} (reference: a fresh FD Jacobian "
           f"at every chunk start, contacts state by state; n_rhs {raw_ref.n_rhs} vs {raw_rh.n_rhs}; distance "
           f"{res_ref.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m)")
-    print(f"ratio wall(rheological) / wall(max_step {PROPOSED_MAX_STEP:g} s) = {w_rh / w_ms:.2f} (the scenario's "
-          f"max_step is 0.02 s; distance {res_ms.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m)")
+    print(f"ratio wall(max_step {PREVIOUS_MAX_STEP:g} s) / wall(rheological) = {w_ms / w_rh:.2f} (the scenario's "
+          f"max_step is 0.1 s; distance {res_ms.series['x'][-1]:.4f} vs {res_rh.series['x'][-1]:.4f} m, mean slip "
+          f"{res_ms.series['slip'][-5:].mean():.4f} vs {res_rh.series['slip'][-5:].mean():.4f})")
     total, parts = where_time_goes(args.profile_duration)
     print(f"\nprofile of a {args.profile_duration:g} s rheological run: {total:.1f} s of tottime")
     for key, value in parts[:14]:

@@ -220,7 +220,7 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
         landing = 0.0
     spec = RunSpec(rover=rover, q0=q0, u0=u0, duration=cfg.duration, ground=ground, drive=drive,
                    gravity=lambda t, g=rover.system.gravity.copy(): g, method="BDF", rtol=1e-3, atol=1e-5,
-                   max_step=0.02, chunk=1.0, immobile_window=0.0, landing=landing)
+                   max_step=0.1, chunk=1.0, immobile_window=0.0, landing=landing)
     context = {"angle": angle}
     if cfg.scenario == "tilt":
         # uphill wheels: the raised side (lateral), or all but the downhill rear pair (longitudinal: the rover tips
