@@ -69,8 +69,12 @@ class JacobianCache:
 
     def function(self, problem, n: int, atol):
         """The ``jac(t, y)`` for a new solver of ``problem`` (n states): its first call (the solver's start)
-        returns the cached J, every later call (a Newton failure) finite differences."""
-        from scipy.integrate._ivp.common import num_jac  # the solvers' own finite differences
+        returns the cached J, every later call (a Newton failure) finite differences. None if this scipy does not
+        have the solvers' finite-difference routine where 1.0-1.17 keep it (the solver then uses its own)."""
+        try:
+            from scipy.integrate._ivp.common import num_jac  # the solvers' own finite differences (private)
+        except ImportError:
+            return None
 
         start = [True]
 

@@ -473,8 +473,9 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if first_step is not None:
         options["first_step"] = first_step
-    if jacobian_cache is not None and method in ("BDF", "Radau"):
-        options["jac"] = jacobian_cache.function(problem, y0.size, atol)
+    jac = jacobian_cache.function(problem, y0.size, atol) if jacobian_cache is not None else None
+    if jac is not None and method in ("BDF", "Radau"):
+        options["jac"] = jac
     t_eval = None if t_eval is None else np.asarray(t_eval, dtype=float)
     if not (isinstance(max_steps, int) and max_steps > 0):
         raise ValueError(f"max_steps must be a positive integer, got {max_steps!r}")
