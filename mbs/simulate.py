@@ -13,7 +13,8 @@ du/dt:
 The step loop (:mod:`mbs.stepping`) drives a scipy ``OdeSolver`` (``DOP853``, ``RK45``, ``Radau``, ``BDF``,
 ``LSODA``) directly, the way ``solve_ivp`` does, so that a failure inside the right-hand side (a singular mass
 matrix, a non-finite derivative, a ValueError from a soil model) ends the run with ``status = -1`` and keeps
-every step computed so far. Events follow the ``solve_ivp`` convention (``event(t, y) -> float``, ``terminal``, ``direction``).
+every step computed so far. Events follow the ``solve_ivp`` convention (``event(t, y) -> float``, ``terminal``,
+``direction``).
 
 Symbol table
 ------------
