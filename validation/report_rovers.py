@@ -244,13 +244,61 @@ def rovers_section(ctx: dict):
                                 f"{S_MAX} suffices. What to see: which rover climbs further on the same soil."),
              H.table(["rover", "tip-over, lateral [deg]", "tip-over, longitudinal [deg]"], rows_tip,
                      "Quasi-static tip-over angles (support polygon and centre of mass of the rest pose)."),
-             ]
+             _stance_limits(out)]
     if dynamic is not None:
         parts += dynamic
     else:
         parts.append(H.notice("Dynamic rover runs (the slope sweep and the tilt tables of both rovers, about "
                               "a minute) were left out (`rovermob validate --no-dynamic`)."))
     return parts, out
+
+
+#: table friction coefficients of the stance-limit figure
+STANCE_MU = (0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.5, 5.0, 7.5, 10.0)
+
+
+def _stance_limits(out: dict) -> str:
+    """Figure: the friction stance bound of both rovers (rest pose, braked wheels) against the table friction, with
+    the contact-polygon angle, the exact first-lift angle and the simulated tilt tables (if ``out["dynamic"]``).
+    Adds ``out[rover]["friction_stance_deg"]`` (direction -> list over :data:`STANCE_MU`)."""
+    from rovers.drive import MER_BRAKE
+    from rovers.rover_models import load_rover
+    from rovers.stance import friction_stance_angle, stance_matrices
+    from rovers.tilt_table import DIRECTIONS, quasi_static_estimates
+
+    tilt = (out.get("dynamic") or {}).get("tilt", {})
+    fig, axes = H.figure(1, 2, 10.0, 3.8)
+    for col, direction in enumerate(("lateral", "longitudinal")):
+        ax = axes[0, col]
+        for name, color, style in (("mer", "tab:red", "o-"), ("rcle", "tab:blue", "s--")):
+            rover = load_rover(name, (0.0, 0.0, -G_MARS))
+            q, _ = rover.rest_state()
+            est = quasi_static_estimates(rover, q, direction, G_MARS, 2.5, MER_BRAKE.max_torque)
+            m = stance_matrices(rover, q)
+            bound = [math.degrees(friction_stance_angle(m, G_MARS, DIRECTIONS[direction], mu, MER_BRAKE.max_torque))
+                     for mu in STANCE_MU]
+            out[name].setdefault("friction_stance_deg", {})[direction] = bound
+            ax.plot(STANCE_MU, bound, style, color=color, ms=4, mfc="none", label=f"{name.upper()} friction stance")
+            ax.axhline(math.degrees(est.polygon), color=color, ls=":", lw=1, label=f"{name.upper()} contact polygon")
+            if est.first_lift_exact:
+                ax.axhline(math.degrees(est.first_lift), color=color, ls="-.", lw=1,
+                           label=f"{name.upper()} first wheel lift (exact)")
+            run = tilt.get(f"{name}/{direction}")
+            if run and run.get("stance_lost_angle_deg") is not None:
+                ax.plot([2.5], [run["stance_lost_angle_deg"]], "x" if name == "mer" else "+", color=color, ms=10,
+                        mew=2, label=f"{name.upper()} simulated ({run.get('status')})")
+        ax.set_xscale("log")
+        ax.set_xlabel("table friction mu [-]")
+        ax.set_ylabel("table angle [deg]")
+        ax.set_title(f"{direction} tilt")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return H.figure_html(fig, "How steep a braked rover can stand (rest pose, brakes 100 N m PLACEHOLDER): the "
+                              "friction stance bound of rovers.stance (beyond it no contact forces inside the "
+                              "friction cone hold the rover) against the table friction, below the contact-polygon "
+                              "angle it meets at high friction; the first wheel lift where its statics are exact "
+                              "(MER lateral: the differential folds there). Crosses: the simulated tilt tables at "
+                              "mu 2.5. What to see: MER facing uphill is friction-limited at any realistic mu.")
 
 
 #: slopes of the report's dynamic slope sweep, deg (dry sand: the quasi-static limit lies below 10 deg)
