@@ -352,7 +352,6 @@ class _Problem:
             return self.evaluate(t, y)[0]  # the general path handles (and counts) the non-finite case
         return dy
 
-
     def columns(self, t, Y):
         """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian.
 

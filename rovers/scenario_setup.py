@@ -196,6 +196,7 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
     from rovers.drive import MER_BRAKE, MER_DRIVE, DriveCommand, DriveParameters
     from rovers.rover_models import load_rover
     from rovers.simulation import RunSpec
+    from rovers.tilt_table import DIRECTIONS
 
     angle = cfg.slope if cfg.scenario in ("slope", "driveaway", "tilt") else 0.0
     direction = cfg.direction if cfg.scenario == "tilt" else "longitudinal"
@@ -229,7 +230,7 @@ def _setup_ground_scenario(cfg: ScenarioConfig):
         # braked wheels: a stiff hold of each wheel's spin angle (non-backdrivable gearmotors)
         spec.command = DriveCommand("speed", (0.0,) * 6)
         spec.drive = MER_BRAKE
-        spec.uphill = np.array([0.0, 1.0]) if direction == "lateral" else np.array([1.0, 0.0])
+        spec.uphill = -np.array(DIRECTIONS[direction])
         spec.uphill_wheels = sign_w
         spec.tip_when_all = direction == "longitudinal"
         spec.track_slide = True
@@ -406,6 +407,7 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
     a slide 0.5 s of it), ``stance_lost_angle_deg`` the earlier of that and the angle at which the run stopped
     ``tipped_over`` or ``slid``, ``tip_over_angle_deg`` the stop angle for ``tipped_over`` only.
     """
+    from rovers.simulation import loaded_wheels
     from rovers.tilt_table import quasi_static_estimates
 
     rover = spec.rover
@@ -418,13 +420,12 @@ def _tilt_summary(cfg, spec, context, raw, series) -> dict:
     q[3:7] /= np.linalg.norm(q[3:7])
     loads = np.array([raw.outputs[f"normal_load_{w}"][k] for w in WHEELS]) if t.size else np.ones(6)
     # the wheels on the table in that pose (a bogie's uphill wheel may have lifted on landing)
-    on_table = np.flatnonzero(loads >= 0.01 * max(loads.sum(), 1e-9) / 6)
+    on_table = np.flatnonzero(loaded_wheels(loads))
     est = quasi_static_estimates(rover, q, context["direction"], cfg.gravity, cfg.friction, spec.drive.max_torque,
                                  start=_table_angle(cfg, t[k] if t.size else 0.0), contacts=on_table)
     out |= {"tip_over_polygon_deg": math.degrees(est.polygon), "first_lift_estimate_deg": math.degrees(est.first_lift),
             "first_lift_wheel": WHEELS[est.first_lift_wheel], "first_lift_exact": bool(est.first_lift_exact),
-            "tip_over_estimate_deg": math.degrees(min(est.polygon, est.first_lift) if est.first_lift_exact
-                                                  else est.polygon),
+            "tip_over_estimate_deg": math.degrees(est.tip_over),
             "friction_stance_deg": None if est.friction_stance is None else math.degrees(est.friction_stance),
             "stability_estimate_deg": math.degrees(est.estimate), "stability_estimate_mode": est.mode}
     # the rover moves: T >= 1/2 m v_onset^2 after the touch-down

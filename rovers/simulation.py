@@ -38,12 +38,25 @@ import numpy as np
 from rovers.drive import DriveCommand, DriveParameters, command_torques
 from rovers.result import WHEELS
 
-__all__ = ["RunSpec", "RunOutput", "run", "simulate_scenario"]
+__all__ = ["RunSpec", "RunOutput", "run", "simulate_scenario", "loaded_wheels"]
 
 #: per-wheel outputs recorded from the right-hand side (names in Loads.outputs: f"{key}_{wheel}")
 WHEEL_OUTPUTS = ("slip", "sinkage", "normal_load", "drawbar_pull", "torque")
 SLIDE_WINDOW = 0.5  # s over which the tilt table's slide check averages the downhill speed
 SLIDE_SPEED = 0.02  # m/s: every loaded wheel sliding downhill faster than this (mean over SLIDE_WINDOW): slid
+LIFT_FRACTION = 0.01  # a wheel carrying less than this fraction of the mean wheel load has lifted off
+
+
+def loaded_wheels(loads) -> np.ndarray:
+    """Which wheels carry load: at least :data:`LIFT_FRACTION` of the mean wheel load (bool array like ``loads``).
+
+    Examples
+    --------
+    >>> loaded_wheels([100.0, 100.0, 0.5, 100.0, 100.0, 100.0]).tolist()
+    [True, True, False, True, True, True]
+    """
+    loads = np.asarray(loads, dtype=float)
+    return loads >= LIFT_FRACTION * max(loads.sum(), 1e-9) / loads.size
 
 
 @dataclass
@@ -330,8 +343,7 @@ def _check_stop(spec: RunSpec, res, history):
             return "tipped_over", f"chassis tilt {math.degrees(tilt):.1f} deg at t = {t:.3f} s"
         has_loads = "normal_load_FL" in res.outputs
         loads = np.array([res.outputs[f"normal_load_{w}"][-1] for w in WHEELS]) if has_loads else np.ones(6)
-        # a wheel carrying less than 1 % of the mean wheel load has lifted off
-        loaded = loads >= 0.01 * max(loads.sum(), 1e-9) / 6
+        loaded = loaded_wheels(loads)
         if spec.uphill_wheels is not None and has_loads and t > spec.slide_after:
             # the stance is lost when an uphill wheel lifts (a rocker-bogie without joint stops then folds); not
             # during the touch-down (slide_after), when a lightly loaded uphill wheel may bounce off briefly

@@ -66,8 +66,8 @@ class TiltEstimates:
     Examples
     --------
     >>> e = TiltEstimates(0.9, 0.8, 0.85, 0, True)
-    >>> round(e.estimate, 9), e.mode
-    (0.8, 'first wheel lift')
+    >>> round(e.estimate, 9), e.mode, e.tip_over
+    (0.8, 'first wheel lift', 0.8)
     >>> TiltEstimates(0.9, 0.8, 0.85, 0, False).mode
     'friction'
     >>> TiltEstimates(0.9, 0.8, None, 0, False).mode
@@ -97,6 +97,11 @@ class TiltEstimates:
     def estimate(self) -> float:
         """The binding angle [rad]."""
         return self._modes[self.mode]
+
+    @property
+    def tip_over(self) -> float:
+        """The tip-over alone [rad]: the polygon angle, or the first lift if exact and smaller."""
+        return min(self.polygon, self.first_lift) if self.first_lift_exact else self.polygon
 
 
 def _lift_statics_exact(model, direction: str) -> bool:
