@@ -227,7 +227,8 @@ class RoverCoupling:
     def _check(self, t, positions):
         if self._deadline is not None and time.perf_counter() > self._deadline:
             raise WallTimeExceeded(f"wall-time budget of {self.max_wall_time:g} s exceeded at t = {t:.6g} s "
-                                   "(the integrator stalled)")
+                                   "(a stalled integrator or a run longer than the budget allows; raise the budget "
+                                   "to let it finish)")
         if not np.all(np.isfinite(positions)):
             raise FloatingPointError(f"non-finite wheel position at t = {t:.6g} s")
 

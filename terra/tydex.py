@@ -574,12 +574,15 @@ def rheology_constants(rheology) -> tuple[TydexEntry, ...]:
 
 def _values(tdx: TydexFile, keys: dict, deg: tuple = ()) -> dict:
     out = {}
-    for key, (_, _, attr) in keys.items():
+    for key, (meaning, _, attr) in keys.items():
         try:
             e = tdx.constant(key)
         except KeyError:
             continue
         v = float(e.value)
+        if attr in deg and not (math.isfinite(v) and 0.0 <= v < 90.0):
+            # checked in the file's unit (the Soil would name it in rad after the conversion)
+            raise ValueError(f"{key} ({meaning}) = {e.value} deg must lie in [0, 90) deg")
         out[attr] = math.radians(v) if attr in deg else v
     return out
 

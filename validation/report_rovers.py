@@ -284,16 +284,39 @@ def rovers_section(ctx: dict):
                      "Quasi-static tip-over angles (support polygon and centre of mass of the rest pose)."),
              comparison,
              _stance_limits(out),
-             H.paragraph("Unverified numbers (PLACEHOLDER notes of the rover description files, rovers/data/*.toml): "
-                         + "; ".join(f"{n.upper()}: {len(out[n]['placeholders'])} ("
-                                     + ", ".join(p["key"] for p in out[n]["placeholders"]) + ")"
-                                     for n in ("mer", "rcle")))]
+             H.table(["rover", "section of the file", "unverified keys", "basis given in the file"],
+                     placeholder_rows({n.upper(): out[n]["placeholders"] for n in ("mer", "rcle")}),
+                     "Unverified numbers: the PLACEHOLDER notes of the rover description files "
+                     "(rovers/data/*.toml), grouped by the section of the file they belong to.")]
     if dynamic is not None:
         parts += dynamic
     else:
         parts.append(H.notice("Dynamic rover runs (the slope sweep and the tilt tables of both rovers, about "
                               "a minute) were left out (`rovermob validate --no-dynamic`)."))
     return parts, out
+
+
+def placeholder_rows(placeholders: dict) -> list:
+    """Rows (rover, section, keys, notes) of the PLACEHOLDER notes ``{rover: [{"key", "note"}, ...]}``, one row per
+    rover and top-level section of its description file (``bodies.rocker.mass`` -> section ``bodies.rocker``).
+
+    Examples
+    --------
+    >>> placeholder_rows({"MER": [{"key": "drive.k_p", "note": "tuning"}, {"key": "drive.k_i", "note": "tuning"},
+    ...                           {"key": "wheel.width", "note": "not verified"}]})
+    [('MER', 'drive', 'k_p, k_i', 'tuning'), ('MER', 'wheel', 'width', 'not verified')]
+    """
+    rows = []
+    for rover, notes in placeholders.items():
+        groups = {}
+        for n in notes:
+            head, _, leaf = n["key"].rpartition(".")
+            keys, texts = groups.setdefault(head or leaf, ([], []))
+            keys.append(leaf if head else n["key"])
+            if n["note"] not in texts:
+                texts.append(n["note"])
+        rows += [(rover, section, ", ".join(keys), "; ".join(texts)) for section, (keys, texts) in groups.items()]
+    return rows
 
 
 #: table friction coefficients of the stance-limit figure
