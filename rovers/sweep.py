@@ -33,6 +33,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from rovers.config import ScenarioConfig
+from rovers.outdir import staged_directory
+from rovers.outputs import write_outputs
+from rovers.result import summary
+from rovers.simulation import simulate_scenario
 from rovers.verdicts import CLIMB_FRACTION, MIN_CLIMB_TIME, climb_verdict
 
 __all__ = ["CLIMB_FRACTION", "MIN_CLIMB_TIME", "MAX_SWEEP_RUNS", "parse_angles", "run_dir_name", "SweepResult",
@@ -136,11 +140,6 @@ def run_summary(config: ScenarioConfig, out_dir: str | None = None) -> dict:
     >>> files, written["status"]
     (['summary.json', 'timeseries.csv'], 'completed')
     """
-    from rovers.outdir import staged_directory
-    from rovers.outputs import write_outputs
-    from rovers.result import summary
-    from rovers.simulation import simulate_scenario
-
     result = simulate_scenario(config, progress=None)
     if out_dir is not None:
         with staged_directory(out_dir) as stage:  # the run folder appears complete or not at all

@@ -40,6 +40,9 @@ from pathlib import Path
 
 import numpy as np
 
+from terra.parameters import Soil, Wheel
+from terra.rheology import RheologicalSoil
+
 SECTIONS = ("HEADER", "COMMENTS", "CONSTANTS", "MEASURCHANNELS", "MEASURDATA", "MODELDEFINITION",
             "MODELPARAMETERS", "MODELCOEFFICIENTS", "MODELCHANNELS", "MODELOUTPUTS", "MODELEND", "END")
 _ENTRY_SECTIONS = ("HEADER", "CONSTANTS", "MODELPARAMETERS")
@@ -610,7 +613,6 @@ def wheel_from_constants(tdx: TydexFile):
     >>> wheel_from_constants(parse_tydex(format_tydex(TydexFile(constants=wheel_constants(w))))) == w
     True
     """
-    from terra.parameters import Wheel
     v = _values(tdx, WHEEL_KEYS)
     if "radius" not in v or "width" not in v:
         raise KeyError("TYDEX CONSTANTS need WHEELRAD and WHEELWID for a wheel")
@@ -640,7 +642,6 @@ def soil_from_constants(tdx: TydexFile):
     >>> back.k_phi == soil.k_phi, math.isclose(back.phi, soil.phi, rel_tol=1e-15)
     (True, True)
     """
-    from terra.parameters import Soil
     return Soil(**_values(tdx, SOIL_KEYS, deg=("phi",)))
 
 
@@ -662,7 +663,6 @@ def rheology_from_constants(tdx: TydexFile):
     >>> rheology_from_constants(parse_tydex(format_tydex(TydexFile(constants=rheology_constants(rh))))) == rh
     True
     """
-    from terra.rheology import RheologicalSoil
     return RheologicalSoil(**_values(tdx, RHEOLOGY_KEYS))
 
 

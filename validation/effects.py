@@ -74,6 +74,7 @@ import dataclasses
 import numpy as np
 
 from terra.bulldozing import front_bulldozing_resistance
+from terra.lateral import LateralSoil, lateral_force
 from terra.slip_sinkage import sinkage_exponent
 from validation.effect_laws import N_MIN, slip_shear_modulus
 from validation.wheel_model import Parameter
@@ -354,16 +355,7 @@ class LateralBulldozing(Effect):
     law: str = ("F_y = -sign(beta) [r b int tau_y + |sin beta| int R_b (r - h cos theta)] (Ishigami et al. 2007, "
                 "terra.lateral)")
 
-    def applicable(self, columns: dict) -> bool:
-        try:
-            import terra.lateral  # noqa: F401
-        except ImportError:
-            return False
-        return super().applicable(columns)
-
     def modify_outputs(self, values, columns, wheel, result, out, soil=None, law=None):
-        from terra.lateral import LateralSoil, lateral_force
-
         beta = np.clip(np.asarray(columns["slip_angle"], dtype=float), -1.5, 1.5)
         # Ishigami et al. (2007): lateral shear (K_y) plus side-wall bulldozing (gamma), terra.lateral
         f = lateral_force(wheel, soil, LateralSoil(K_y=values["K_y"], unit_weight=values["unit_weight"]),
