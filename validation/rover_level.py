@@ -194,7 +194,7 @@ def _check_speed(speed):
 
 def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, options: QuasiStaticOptions, *,
                        slope_is_pitch: bool = False, model: QuasiStaticRover | None = None,
-                       with_limit: bool = True) -> RoverLevelPrediction:
+                       with_limit: bool = True, pitch_steps: int | None = None) -> RoverLevelPrediction:
     """Predicted travel slip and sinkage of ``rover`` at each of ``slopes`` [rad] on ``soil`` (module docstring).
 
     Parameters
@@ -215,6 +215,11 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
     with_limit : bool
         Also solve for the climb limit (the slope at which the slip reaches ``options.max_slip``); False: ``limit``
         is None and the call is cheaper (a fit that needs only the slips).
+    pitch_steps : int, optional
+        With ``slope_is_pitch``: take exactly this many fixed-point steps (>= 1) instead of iterating to the
+        tolerance; the result is then a smooth function of the soil (forward-difference Jacobians of a fit stay
+        clean) and cheaper. One step leaves an error of about delta' delta in the slope (Scarecrow: below
+        1e-3 deg, delta' ~ 0.003 and delta ~ 0.1 deg).
 
     Examples
     --------
@@ -233,6 +238,8 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
     (True, True)
     """
     speed = _check_speed(speed)
+    if pitch_steps is not None and not (isinstance(pitch_steps, int) and 1 <= pitch_steps <= _PITCH_ITER):
+        raise ValueError(f"pitch_steps must be a whole number in [1, {_PITCH_ITER}], got {pitch_steps!r}")
     if model is None:
         model = QuasiStaticRover.of(rover, options)
     elif model.options != options or model.name != rover.name:
@@ -241,16 +248,17 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
     alpha = wanted
     r = climb(model, soil, gravity, alpha, with_limit=with_limit)
     delta = chassis_pitch(rover, r.sinkage)
-    for _ in range(_PITCH_ITER if slope_is_pitch else 0):
+    steps = (pitch_steps or _PITCH_ITER) if slope_is_pitch else 0
+    for _ in range(steps):
         # the pitch asked for: alpha = vartheta - delta(alpha); a slope that does not climb keeps alpha = vartheta
         new = np.clip(np.where(np.isfinite(delta), wanted - delta, wanted), 0.0, 0.5 * np.pi - 1e-9)
-        if np.max(np.abs(new - alpha)) <= _PITCH_TOL:
+        if pitch_steps is None and np.max(np.abs(new - alpha)) <= _PITCH_TOL:
             break
         alpha = new
         r = climb(model, soil, gravity, alpha, with_limit=with_limit)
         delta = chassis_pitch(rover, r.sinkage)
     else:
-        if slope_is_pitch:
+        if slope_is_pitch and pitch_steps is None:
             raise RuntimeError(f"terrain slope for the pitches asked did not settle in {_PITCH_ITER} iterations")
     h_g = model.wheel.grouser_height
     mean = np.mean(r.sinkage, axis=1)
