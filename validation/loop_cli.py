@@ -15,11 +15,13 @@ HELP = "fit the wheel model to measured data, trace the misfit to missing effect
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``rovermob loop``."""
-    parser.add_argument("data", metavar="DATA", help="measured single-wheel data: testbed CSV or TYDEX .tdx")
+    parser.add_argument("data", metavar="DATA", help="measured single-wheel data (testbed CSV or TYDEX .tdx) or "
+                        "rover-level slope data (CSV with '# rover:' or a slope_deg column: the rover loop)")
     add_out_argument(parser)
     parser.add_argument("--soil", metavar="NAME", default=None,
                         help="start soil from the soil library (default: the file's 'soil' key, else dry_sand)")
-    parser.add_argument("--folds", metavar="K", type=int, default=5, help="K of K-fold cross-validation (default 5)")
+    parser.add_argument("--folds", metavar="K", type=int, default=None,
+                        help="K of K-fold cross-validation (default 5; single-wheel data only)")
     parser.add_argument("--plates", metavar="FILE", default=None,
                         help="plate pressure-sinkage CSV to fit k_c, k_phi, n first ('pavlov' = the embedded "
                              "Pavlov plates); then only c, phi, K are fitted to the wheel")
@@ -27,7 +29,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="comma-separated baseline parameters to fit (k_eq, n, c, phi, K, a_0, a_1; default "
                              "c,phi,K with --plates, else k_eq,n,c,phi,K)")
     parser.add_argument("--alpha", type=float, default=0.01, help="significance level (default 0.01)")
-    parser.add_argument("--max-effects", type=int, default=4, help="stop after this many effects (default 4)")
+    parser.add_argument("--max-effects", type=int, default=None,
+                        help="stop after this many effects (default 4; rover-level data: 2)")
     parser.add_argument("--workers", type=int, default=None, metavar="N",
                         help="worker processes for the independent fits (default: min(2, cores); 1 = in-line)")
 
@@ -39,11 +42,20 @@ def run(args: argparse.Namespace) -> int:
     from validation.loop import run_loop, stderr_progress
     from validation.loop_report import write_loop_report
     from validation.measured import read_measured
+    from validation.rover_measured import is_rover_level_csv
 
+    if os.path.isfile(args.data) and args.data.lower().endswith(".csv") and is_rover_level_csv(args.data):
+        from validation.rover_loop_cli import run_rover_level
+
+        return run_rover_level(args, stderr_progress)
+    if args.folds is None:
+        args.folds = 5
     if args.folds < 2:
         raise ValueError(f"--folds = {args.folds} must be >= 2")
     if not 0.0 < args.alpha < 1.0:
         raise ValueError(f"--alpha = {args.alpha} must be in (0, 1)")
+    if args.max_effects is None:
+        args.max_effects = 4
     if args.max_effects < 0:
         raise ValueError(f"--max-effects = {args.max_effects} must be >= 0")
     if args.workers is not None and args.workers < 1:
