@@ -168,7 +168,7 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
     if n - n_train < need or n_train < 4:
         raise ValueError(f"{data.source}: {n} slopes are too few to split: the upper half must hold at least {need} "
                          f"slopes (a Wilcoxon test of fewer cannot reach p < alpha = {alpha}) and the lower half "
-                         f"at least 4 (three parameters fitted); give at least {max(2 * need, 8)} slopes")
+                         f"at least 4 (three parameters fitted); give at least {max(2 * need - 1, 8)} slopes")
     cols = {"slope": np.asarray(data.columns["slope"], float)[order], "slip": np.asarray(data.columns["slip"],
                                                                                          float)[order]}
     if np.unique(cols["slope"]).size < n:

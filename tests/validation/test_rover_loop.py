@@ -1,0 +1,256 @@
+"""The rover-level loop: its model against the quasi-static prediction it wraps, its rule (validation.acceptance's,
+pinned on both sides of each threshold with stand-in fits), its refusals, and two real runs on synthetic data made
+by the rover model itself (a hidden slip-sinkage exponent is named; data from the baseline get nothing).
+
+Multi-seed robustness (detection and spurious rates) is measured in benchmarks/bench_rover_loop.py, not here.
+"""
+import contextlib
+import io
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy import stats
+
+import terra
+import validation.acceptance as acceptance
+import validation.rover_loop as rover_loop
+from rovers.cli import main
+from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover
+from validation.fitting import Fit
+from validation.multistart import Convergence
+from validation.rover_level import predict_rover_slip
+from validation.rover_level_scarecrow import scarecrow_data
+from validation.rover_loop import HeldOut, min_held_out, rover_loop_setup, run_rover_loop
+from validation.rover_loop_model import RoverSlipModel, rover_model
+from validation.rover_loop_report import write_rover_loop_report
+from validation.rover_measured import RoverLevelData, write_rover_level_csv
+from validation.rover_synthetic import synthetic_rover_data
+
+G = 9.81
+SOIL = terra.soils.get("dry_sand").replace(phi=0.55, K=0.02)
+SLOPES_DEG = np.arange(2.0, 16.0)        # 14 slopes: 7 held out, the fewest a Wilcoxon test at 0.01 can use
+
+
+def _data(n, rover="scarecrow"):
+    slope = np.radians(np.linspace(2.0, 15.0, n))
+    return RoverLevelData("demo", rover, G, None, {"slope": slope, "slip": 0.1 + slope}, {"soil": "dry_sand"}, {})
+
+
+# --- the model: the quasi-static prediction it wraps, with each effect through an independent path -------------
+
+def test_model_is_the_quasi_static_prediction_with_each_effect():
+    sc = rover_model("scarecrow", G)
+    a = np.radians([4.0, 9.0, 13.0])
+    m = RoverSlipModel("scarecrow", SOIL, G)
+
+    def direct(options, soil=SOIL, slopes=a):
+        return predict_rover_slip(sc, soil, G, 0.05, slopes, options, slope_is_pitch=True,
+                                  model=QuasiStaticRover.of(sc, options), with_limit=False, pitch_steps=1).slip
+
+    base = m.predict(m.start_values(), {"slope": a})["slip"]
+    np.testing.assert_allclose(base, direct(QuasiStaticOptions(False, False)), rtol=1e-12)
+    # grousers h_g = 7.5 mm: the rover's own grousered wheel (its description's 24 x 7.5 mm)
+    g = m.with_effect("grousers")
+    got = g.predict(dict(g.start_values(), h_g=0.0075), {"slope": a})["slip"]
+    np.testing.assert_allclose(got, direct(QuasiStaticOptions(True, False)), rtol=1e-12)
+    s = m.with_effect("slip_sinkage")
+    got = s.predict(dict(s.start_values(), n_1=0.3), {"slope": a})["slip"]
+    np.testing.assert_allclose(got, direct(QuasiStaticOptions(False, False, slip_sinkage=0.3)), rtol=1e-12)
+    mp = m.with_effect("multipass")
+    np.testing.assert_allclose(mp.predict(mp.start_values(), {"slope": a})["slip"],
+                               direct(QuasiStaticOptions(False, True)), rtol=1e-12)
+    # phi(vartheta) = phi + d_phi vartheta: each slope on its own soil
+    d = m.with_effect("phi_slope")
+    got = d.predict(dict(d.start_values(), d_phi=0.5), {"slope": a})["slip"]
+    one = [direct(QuasiStaticOptions(False, False), SOIL.replace(phi=SOIL.phi + 0.5 * x), [x])[0] for x in a]
+    np.testing.assert_allclose(got, one, rtol=1e-12)
+    # d_phi > 0 raises phi on every slope > 0: the slip falls at each
+    assert np.all(np.diff(base) > 0) and np.all(got < base)
+
+
+def test_one_pitch_step_is_close_to_the_converged_pitch():
+    sc = rover_model("scarecrow", G)
+    o = QuasiStaticOptions(False, False)
+    a = np.radians(np.arange(4.0, 15.0))
+    full = predict_rover_slip(sc, SOIL, G, 0.05, a, o, slope_is_pitch=True, with_limit=False)
+    one = predict_rover_slip(sc, SOIL, G, 0.05, a, o, slope_is_pitch=True, with_limit=False, pitch_steps=1)
+    assert np.nanmax(np.abs(one.slip - full.slip)) < 1e-3
+    assert np.nanmax(np.abs(one.slip - full.slip)) > 0.0       # one step is not the converged answer
+    with pytest.raises(ValueError, match="pitch_steps"):
+        predict_rover_slip(sc, SOIL, G, 0.05, a, o, slope_is_pitch=True, pitch_steps=0)
+
+
+# --- the split and the refusals -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("alpha", [0.01, 0.05, 0.2])
+def test_min_held_out_is_the_wilcoxon_floor(alpha):
+    n = min_held_out(alpha)
+    # scipy's exact one-sided signed-rank p of n pairs all improved is 2^-n: below alpha at n, not at n - 1
+    assert stats.wilcoxon(np.arange(1.0, n + 1), alternative="greater").pvalue < alpha
+    assert stats.wilcoxon(np.arange(1.0, n), alternative="greater").pvalue >= alpha
+
+
+def test_setup_splits_lower_and_upper_half_and_refuses_bad_input():
+    s = rover_loop_setup(_data(14))
+    assert s.train.tolist() == list(range(7)) and s.test.tolist() == list(range(7, 14))
+    assert np.all(np.diff(s.columns["slope"]) > 0)
+    assert rover_loop_setup(_data(13)).test.size == 7        # the upper half of an odd count is the larger
+    with pytest.raises(ValueError, match="12 slopes are too few to split.*at least 13 slopes"):
+        rover_loop_setup(_data(12))
+    with pytest.raises(ValueError, match="rover 'curiosity' is not a shipped rover"):
+        rover_loop_setup(_data(14, rover="curiosity"))
+    with pytest.raises(ValueError, match="this file is sinkage_vs_slip"):
+        rover_loop_setup(scarecrow_data()[1])
+    with pytest.raises(ValueError, match="max_effects"):
+        rover_loop_setup(_data(14), max_effects=-1)
+    with pytest.raises(ValueError, match="unknown or repeated"):
+        rover_loop_setup(_data(14), candidates=("grousers", "bulldozing"))
+    d = _data(14)
+    d.columns["slope"][3] = d.columns["slope"][4]
+    with pytest.raises(ValueError, match="repeated slopes"):
+        rover_loop_setup(d)
+
+
+def test_cli_refuses_single_wheel_options_before_any_work(tmp_path):
+    path = tmp_path / "rover.csv"
+    write_rover_level_csv(_data(14), path)
+    for extra, word in ((["--folds", "3"], "--folds"), (["--plates", "pavlov"], "--plates"),
+                        (["--fit", "phi"], "--fit"), (["--soil", "moon_dust"], "moon_dust")):
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err):
+            code = main(["loop", str(path), "--out", str(tmp_path / "out")] + extra)
+        assert code == 2 and word in err.getvalue()
+        assert not (tmp_path / "out").exists()
+
+
+# --- the rule: validation.acceptance's, pinned with stand-in fits ---------------------------------------------
+
+def test_the_rover_loop_uses_validation_acceptance():
+    assert rover_loop.judge is acceptance.judge and rover_loop.likelihood_ratio is acceptance.likelihood_ratio
+    assert rover_loop.judge_full_fit is acceptance.judge_full_fit
+
+
+class _Stand:
+    """Stand-in fits and held-out losses: cost of each (model, rows, first start) and losses of each model."""
+
+    def __init__(self, costs, losses):
+        self.costs, self.losses, self.calls = costs, losses, []
+
+    def fit_many(self, jobs, executor=None):
+        out = []
+        for job in jobs:
+            n = len(job.columns["slip"])
+            label = job.starts[0][0]
+            key = (job.model.name, "all" if n == 18 else "lower", "nested" if label == "candidate's optimum" else "")
+            cost = self.costs.get(key, self.costs.get(key[:2] + ("",), 10.0))
+            self.calls.append(key)
+            values = {p.name: p.from_unit(float(u)) for p, u in zip(job.model.parameters, job.starts[0][1])}
+            out.append(Fit(values=values, stderr={p.name: 0.01 for p in job.model.parameters},
+                           correlation=np.eye(len(values)), cost=cost, n_residuals=n, success=True, message="",
+                           poorly_identified=(), channel_cost={"slip": cost}, channel_rows={"slip": n}, nfev=1,
+                           convergence=Convergence(("declared", "sobol 0"), (cost, cost), (1, 1), (True, True), 0)))
+        return out
+
+    def held_out(self, setup, model, fit):
+        return HeldOut(fit, np.zeros(setup.test.size), np.asarray(self.losses[model.name], dtype=float))
+
+
+def _run(monkeypatch, costs, losses, candidates=("slip_sinkage",), max_effects=1):
+    stand = _Stand(costs, losses)
+    monkeypatch.setattr(rover_loop, "fit_many", stand.fit_many)
+    monkeypatch.setattr(rover_loop, "_held_out", stand.held_out)
+    return run_rover_loop(scarecrow_data()[0], max_effects=max_effects, candidates=candidates), stand
+
+
+def _cost_for(lam, base=100.0, n=18):
+    # Lambda = n ln(S_ref / S_cand)
+    return base * math.exp(-lam / n)
+
+
+@pytest.mark.parametrize("lam, accepted", [(6.7, True), (6.5, False)])   # chi2_1 p = 0.0096 / 0.0108
+def test_likelihood_ratio_threshold(monkeypatch, lam, accepted):
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(lam), ("baseline + slip_sinkage", "lower", ""): 40.0}
+    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5)})
+    t = r.steps[0].trials[0]
+    assert t.accepted is accepted and r.effects_added == (("slip_sinkage",) if accepted else ())
+    assert (t.stage == "held out") is accepted     # failing (d) on the full-data fits: not held out
+
+
+@pytest.mark.parametrize("ratio, accepted", [(0.89, True), (0.91, False)])   # held-out gain 0.11 / 0.09
+def test_held_out_gain_threshold(monkeypatch, ratio, accepted):
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
+    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, ratio)})
+    t = r.steps[0].trials[0]
+    assert t.stage == "held out" and t.accepted is accepted
+    assert abs(t.gain - (1.0 - ratio)) < 1e-12 and t.verdict.p_value < 0.01
+
+
+def test_wilcoxon_threshold(monkeypatch):
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
+    # a large gain carried by one slope: the paired test (8 of 9 slopes worse) refuses it
+    cand = np.r_[np.full(8, 1.05), 0.0]
+    r, _ = _run(monkeypatch, costs, {"baseline": np.r_[np.ones(8), 9.0], "baseline + slip_sinkage": cand})
+    t = r.steps[0].trials[0]
+    assert t.verdict.gain > 0.1 and t.verdict.p_value >= 0.01 and not t.accepted and "b" in t.verdict.failed
+
+
+def test_reference_is_the_nested_refit_when_it_is_better(monkeypatch):
+    # against the current fit (100) Lambda = 6.7 passes; the current model refitted from the candidate's optimum
+    # reaches 90: Lambda = 18 ln(90 / 68.9) = 4.8, p 0.03: the gain was the optimizer's
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "all", "nested"): 90.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(6.7), ("baseline + slip_sinkage", "lower", ""): 40.0}
+    r, stand = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5)})
+    t = r.steps[0].trials[0]
+    assert ("baseline", "all", "nested") in stand.calls
+    assert t.reference_label == "refit from the candidate's optimum" and not t.accepted
+    assert abs(t.lr.statistic - 18 * math.log(90.0 / _cost_for(6.7))) < 1e-9
+
+
+def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path):
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + grousers", "all", ""): _cost_for(30.0),
+             ("baseline + slip_sinkage + grousers", "all", ""): _cost_for(2.0, _cost_for(30.0))}
+    losses = {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5), "baseline + grousers": np.full(9, 0.7),
+              "baseline + slip_sinkage + grousers": np.full(9, 0.45)}
+    r, _ = _run(monkeypatch, costs, losses, candidates=("grousers", "slip_sinkage"), max_effects=2)
+    assert [s.added for s in r.steps] == ["slip_sinkage", None]
+    assert [t.effect for t in r.steps[1].trials] == ["grousers"] and not r.steps[1].trials[0].accepted
+    assert r.effects_added == ("slip_sinkage",) and r.final_held_out.score == 0.5
+    # the outputs: strict JSON, every null with its reason, the report's table
+    paths = write_rover_loop_report(r, tmp_path)
+    text = open(paths["loop.json"], encoding="utf-8").read()
+    doc = json.loads(text)
+    assert "NaN" not in text and doc["effects_added"] == ["slip_sinkage"] and doc["steps"][1]["added"] is None
+    assert doc["null_reasons"]["steps[1].added"].startswith("no candidate passed")
+    assert doc["steps"][1]["trials"][0]["held_out_gain"] is None
+    assert "not held out" in doc["null_reasons"]["steps[1].trials[0].held_out_gain"]
+    html = open(paths["report.html"], encoding="utf-8").read()
+    assert "<img" in html and "slip_sinkage" in html and "Wilcoxon p" in html
+
+
+# --- real runs on the rover model's own data ------------------------------------------------------------------
+
+@pytest.mark.slow
+def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error(tmp_path):
+    d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {"slip_sinkage": 0.4}, noise=0.005, seed=1)
+    r = run_rover_loop(d, max_effects=1, candidates=("grousers", "slip_sinkage"), baseline_sobol=0,
+                       candidate_sobol=0)
+    assert r.effects_added == ("slip_sinkage",)
+    assert r.final_held_out.rms_slip < 0.5 * r.baseline_held_out.rms_slip
+    lo, hi = (r.final_fit.values["n_1"] + k * 1.96 * r.final_fit.stderr["n_1"] for k in (-1, 1))
+    assert lo < 0.4 < hi
+    grousers = [t for t in r.steps[0].trials if t.effect == "grousers"][0]
+    assert not grousers.accepted
+
+
+@pytest.mark.slow
+def test_data_from_the_baseline_get_no_effect():
+    d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {}, noise=0.005, seed=2)
+    r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
+    assert r.effects_added == ()
+    assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02 and abs(r.baseline_held_out.rms_slip) < 0.02
