@@ -181,6 +181,63 @@ def rover_level_section(ctx: dict):
                          "measured as the highest slope: slip 0.9 there); sinkage at the measured slips the curve "
                          "covers (the others are not evaluated)."))
     parts += _dynamic_parts(data.get("dynamic"))
+    loop_parts, data["loop"] = _loop(ctx, say)
+    return parts + loop_parts, data
+
+
+def _loop(ctx, say):
+    """The rover loop on the Scarecrow file, and (with ``ctx["dynamic"]``) its dynamic check."""
+    from validation.rover_level_loop import REPORT_BUDGET, dynamic_check, scarecrow_loop
+    from validation.rover_loop import SLIP_SCALE
+    from validation.rover_loop_report import (candidates_rows, candidates_table, interval95, loop_curves,
+                                              loop_figure)
+
+    say("validate: rover level, the rover loop on the Scarecrow file")
+    r = scarecrow_loop(ctx.get("workers"), say)
+    f = r.final_fit
+    accepted = {e: {p.name: {"value": f.values[p.name], "interval95": interval95(f, p.name)}
+                    for p in r.final.parameters if p.name not in ("phi", "K")} for e in r.effects_added}
+    data = {"effects_added": list(r.effects_added), "accepted": accepted, "budget": dict(REPORT_BUDGET),
+            "held_out_rms_slip": {"baseline": r.baseline_held_out.rms_slip, "final": r.final_held_out.rms_slip},
+            "rms_slip_all": {"baseline": SLIP_SCALE * math.sqrt(r.baseline_fit.cost / r.baseline_fit.n_residuals),
+                             "final": SLIP_SCALE * math.sqrt(f.cost / f.n_residuals)},
+            "final_values": dict(f.values), "final_interval95": {p.name: interval95(f, p.name)
+                                                                 for p in r.final.parameters},
+            "baseline_n_agree": r.baseline_fit.convergence.n_agree,
+            "baseline_n_starts": r.baseline_fit.convergence.n_starts,
+            "candidates": [dict(zip(("step", "candidate", "fitted", "held_out_gain", "wilcoxon_p", "lr_p",
+                                     "delta_aic", "verdict"), row)) for row in candidates_rows(r)],
+            "runtime_s": r.runtime_s}
+    added = ", ".join(r.effects_added) or "none"
+    parts = [H.paragraph(
+        f"The loop at rover level on the same file (rovermob loop; lower half of the slopes fitted, upper half "
+        f"held out; baseline: smooth wheels on fresh {r.setup.soil_name}, phi and K fitted, phi = "
+        f"{math.degrees(r.baseline_fit.values['phi']):.2f} deg, K = {1000 * r.baseline_fit.values['K']:.1f} mm, "
+        f"{r.baseline_fit.convergence.n_agree} of {r.baseline_fit.convergence.n_starts} starts agree). Accepted: "
+        f"{added}. RMS slip error on the held-out upper half {r.baseline_held_out.rms_slip:.4f} -> "
+        f"{r.final_held_out.rms_slip:.4f}; fitted on all slopes {data['rms_slip_all']['baseline']:.4f} -> "
+        f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s)."),
+             loop_figure(r, loop_curves(r)), candidates_table(r)]
+    if not ctx.get("dynamic"):
+        data["dynamic_check"] = None
+        return parts + [H.notice("The dynamic check of the loop's verdict was left out (--no-dynamic).")], data
+    say("validate: rover level, the dynamic model with the loop's final parameters")
+    check = dynamic_check(r, DYNAMIC_DURATION, tolerance=QS_TOLERANCE, executor=ctx.get("executor"),
+                          workers=ctx.get("workers"))
+    data["dynamic_check"] = {"status": check.status, "reason": check.reason, "tolerance": check.tolerance,
+                             "max_abs_difference": check.max_gap, "within_tolerance": check.within,
+                             "runs": [{"slope_deg": p.slope_deg, "pitch_deg": _json(p.pitch_deg),
+                                       "travel_slip": _json(p.travel_slip), "status": p.status,
+                                       "climbed": p.climbed, "quasi_static_slip": _json(q)}
+                                      for p, q in zip(check.points, check.quasi_static)]}
+    verdict = (check.reason if check.max_gap is None else
+               f"largest |dynamic - quasi-static| = {check.max_gap:.4f}, "
+               f"{'within' if check.within else 'NOT within'} {check.tolerance} ({check.reason})")
+    rows = [[p.slope_deg, p.pitch_deg, p.status, p.travel_slip, q] for p, q in zip(check.points, check.quasi_static)]
+    parts.append(H.table(["slope [deg]", "pitch [deg]", "status", "travel slip (dynamic)",
+                          "final quasi-static slip at that pitch"], rows,
+                         f"The dynamic model with the loop's final parameters (wheel and soil of the final model, "
+                         f"{DYNAMIC_DURATION:g} s runs, fresh soil): {verdict}."))
     return parts, data
 
 

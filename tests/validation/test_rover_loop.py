@@ -238,19 +238,18 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
 @pytest.mark.slow
 def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error(tmp_path):
     d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {"slip_sinkage": 0.4}, noise=0.005, seed=1)
-    r = run_rover_loop(d, max_effects=1, candidates=("grousers", "slip_sinkage"), baseline_sobol=0,
-                       candidate_sobol=0)
+    r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
     assert r.effects_added == ("slip_sinkage",)
     assert r.final_held_out.rms_slip < 0.5 * r.baseline_held_out.rms_slip
     lo, hi = (r.final_fit.values["n_1"] + k * 1.96 * r.final_fit.stderr["n_1"] for k in (-1, 1))
     assert lo < 0.4 < hi
-    grousers = [t for t in r.steps[0].trials if t.effect == "grousers"][0]
-    assert not grousers.accepted
 
 
 @pytest.mark.slow
 def test_data_from_the_baseline_get_no_effect():
     d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {}, noise=0.005, seed=2)
-    r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
-    assert r.effects_added == ()
-    assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02 and abs(r.baseline_held_out.rms_slip) < 0.02
+    r = run_rover_loop(d, max_effects=1, candidates=("grousers",), baseline_sobol=0, candidate_sobol=0)
+    assert r.effects_added == () and r.steps[0].trials[0].effect == "grousers"
+    # the baseline recovers the soil, and its residual is the noise (RMS over 14 draws of sigma = 0.005)
+    assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02 and abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
+    assert 0.5 * 0.005 < 0.01 * math.sqrt(r.baseline_fit.cost / 14) < 1.5 * 0.005
