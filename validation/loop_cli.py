@@ -35,6 +35,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="worker processes for the independent fits (default: min(2, cores); 1 = in-line)")
 
 
+def _rover_level(path) -> bool:
+    """Whether ``path`` is rover-level data; a file the header check cannot read goes to the single-wheel reader,
+    whose error names the line."""
+    from validation.rover_measured import is_rover_level_csv
+
+    try:
+        return is_rover_level_csv(path)
+    except (UnicodeDecodeError, OSError):
+        return False
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the loop and write its outputs; returns 0."""
     import os
@@ -42,9 +53,8 @@ def run(args: argparse.Namespace) -> int:
     from validation.loop import run_loop, stderr_progress
     from validation.loop_report import write_loop_report
     from validation.measured import read_measured
-    from validation.rover_measured import is_rover_level_csv
 
-    if os.path.isfile(args.data) and args.data.lower().endswith(".csv") and is_rover_level_csv(args.data):
+    if os.path.isfile(args.data) and args.data.lower().endswith(".csv") and _rover_level(args.data):
         from validation.rover_loop_cli import run_rover_level
 
         return run_rover_level(args, stderr_progress)
