@@ -19,7 +19,8 @@ Held-out scheme: fit the lower half, predict the upper half
 Candidates and acceptance
     Every effect of :data:`validation.rover_loop_model.EFFECTS` not yet in the model (grousers h_g, slip-sinkage
     n_1, multipass switch, phi or ln K linear in the slope) is fitted on all rows, from the current optimum with
-    its parameter moved off its null and from one Sobol point. Its *reference* is the better of the current fit
+    its parameter moved off its null (a signed one the way the cost falls) and from ``candidate_sobol`` Sobol
+    points. Its *reference* is the better of the current fit
     and the current model refitted from the candidate's optimum with the effect at its null (a gain that nested
     model also reaches is the optimizer's). :func:`validation.acceptance.judge_full_fit` (Delta AIC < 0,
     likelihood-ratio p < alpha) screens it on these full-data fits; then the candidate and its reference are
@@ -320,17 +321,27 @@ def _held_out(setup, model, fit) -> HeldOut:
     return HeldOut(fit, predicted, losses)
 
 
-def _off_null(effect: str, values: dict) -> list:
-    """Informed starts: the current optimum with the effect's parameter at its null and moved off it."""
+def _off_null(setup, model, rows, effect: str, values: dict) -> list:
+    """The informed start: the current optimum with the effect's parameter moved off its null by
+    :data:`START_STEP` of its box; a signed parameter (null inside its box) is moved the way the cost falls, which
+    two model evaluations at +-step tell (the direction a score test would give), so that one start suffices."""
     e = EFFECTS[effect]
     if e.parameter is None:
         return [("current", dict(values))]
     p = e.parameter
     u0 = p.to_unit(e.null)
-    out = [(f"current, {p.name} + step", dict(values, **{p.name: p.from_unit(min(u0 + START_STEP, 1.0))}))]
-    if u0 > START_STEP:   # a signed parameter: off its null both ways
-        out.append((f"current, {p.name} - step", dict(values, **{p.name: p.from_unit(u0 - START_STEP)})))
-    return out
+    up = (f"current, {p.name} + step", dict(values, **{p.name: p.from_unit(min(u0 + START_STEP, 1.0))}))
+    if u0 <= START_STEP:
+        return [up]
+    down = (f"current, {p.name} - step", dict(values, **{p.name: p.from_unit(u0 - START_STEP)}))
+    cols = setup.rows(rows)
+
+    def cost(start):
+        # S = sum of squared normalised slip residuals at the start
+        r = (cols[CHANNEL] - model.predict(start[1], cols)[CHANNEL]) / SLIP_SCALE
+        return float(r @ r)
+
+    return [min((up, down), key=cost)]
 
 
 def _nested(values, current) -> dict:
@@ -349,9 +360,9 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
     cands = [current.with_effect(e) for e in names]
     everything = np.arange(setup.columns[CHANNEL].size)
     say(f"rover loop: fitting {len(cands)} candidates on all {everything.size} slopes")
-    fits = _fit(executor, [_job(setup, c, everything, _starts(c, _off_null(e, current_fit.values),
-                                                                     setup.candidate_sobol, seed=3))
-                           for e, c in zip(names, cands)])
+    informed = [_off_null(setup, c, everything, e, current_fit.values) for e, c in zip(names, cands)]
+    fits = _fit(executor, [_job(setup, c, everything, _starts(c, start, setup.candidate_sobol, seed=3))
+                           for c, start in zip(cands, informed)])
     nested = _fit(executor, [_job(setup, current, everything, _starts(current, [("candidate's optimum",
                                                                                  _nested(f.values, current))]))
                              for f in fits])
@@ -369,7 +380,8 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
     if pending:
         say(f"rover loop: holding out {[p[0] for p in pending]} (fit the lower half, predict the upper)")
         lower = _fit(executor, [_job(setup, c, setup.train, _starts(c, [("full-data optimum", f.values)] +
-                                                                     _off_null(e, current_ho.fit.values)))
+                                                                     _off_null(setup, c, setup.train, e,
+                                                                               current_ho.fit.values)))
                                 for e, c, f, *_ in pending])
         lower_nested = _fit(executor, [_job(setup, current, setup.train,
                                             _starts(current, [("candidate's optimum", _nested(lf.values, current))]))
