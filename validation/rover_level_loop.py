@@ -63,6 +63,11 @@ class DynamicCheck:
     max_gap : float or None
         Largest |s_dyn - s_qs| over the runs with a window.
     tolerance : float
+
+    Examples
+    --------
+    >>> DynamicCheck("not evaluated", "no run climbed").within, DynamicCheck("evaluated", "", max_gap=0.001).within
+    (None, True)
     """
 
     status: str
@@ -79,7 +84,16 @@ class DynamicCheck:
 
 
 def scarecrow_loop(workers=None, progress=None):
-    """The rover loop on the shipped Scarecrow file with :data:`REPORT_BUDGET`."""
+    """The rover loop on the shipped Scarecrow file with :data:`REPORT_BUDGET`.
+
+    Examples
+    --------
+    Minutes of CPU (docs/rover_level.md has the measured numbers):
+
+    >>> r = scarecrow_loop(workers=2)                                        # doctest: +SKIP
+    >>> r.effects_added, round(r.baseline_held_out.rms_slip, 3)             # doctest: +SKIP
+    ((), 0.273)
+    """
     from validation.rover_level_scarecrow import scarecrow_data
 
     return run_rover_loop(scarecrow_data()[0], workers=workers, progress=progress, **REPORT_BUDGET)
@@ -125,7 +139,16 @@ def final_rover_files(result, folder) -> tuple:
 
 def dynamic_check(result, duration: float, slopes_deg=CHECK_SLOPES_DEG, tolerance: float = 0.02, executor=None,
                   workers=None) -> DynamicCheck:
-    """Re-run the dynamic slope scenario with the final parameters and compare (module docstring)."""
+    """Re-run the dynamic slope scenario with the final parameters and compare (module docstring).
+
+    Examples
+    --------
+    Three dynamic runs (about 10 s of wall time each); on the Scarecrow loop's result ``r``:
+
+    >>> c = dynamic_check(r, 24.0)                                           # doctest: +SKIP
+    >>> c.status, c.within                                                    # doctest: +SKIP
+    ('evaluated', True)
+    """
     blocked = [f"{e}: {_NOT_DYNAMIC[e]}" for e in result.final.effects if e in _NOT_DYNAMIC]
     if blocked:
         return DynamicCheck("not evaluated", "the final model has effects the dynamic model cannot take (" +

@@ -108,6 +108,13 @@ class RoverLoopSetup:
         Sobol starts of the baseline fit besides the declared soil.
     candidate_sobol : int
         Sobol starts of each candidate's full-data fit besides the informed ones.
+
+    Examples
+    --------
+    >>> from validation.rover_level_scarecrow import scarecrow_data
+    >>> s = rover_loop_setup(scarecrow_data()[0])
+    >>> s.rows(s.test)["slip"].size, s.rule.alpha, s.candidates[0]
+    (9, 0.01, 'grousers')
     """
 
     source: str
@@ -228,6 +235,14 @@ class RoverTrial:
     """One candidate at one step: its fits, its reference, the likelihood ratio and the verdict.
 
     ``stage``: ``"rejected on the full-data fit"`` (held_out, verdict None) or ``"held out"``.
+
+    Examples
+    --------
+    >>> from validation.acceptance import LikelihoodRatio
+    >>> t = RoverTrial("grousers", None, None, "current fit", LikelihoodRatio(0.1, 1, 0.75),
+    ...                "rejected on the full-data fit", "rejected: (c), (d)")
+    >>> t.accepted, t.gain
+    (False, None)
     """
 
     effect: str
@@ -254,7 +269,13 @@ class RoverTrial:
 
 @dataclasses.dataclass(frozen=True)
 class RoverStep:
-    """One greedy step: the model it started from, every trial, the effect added (or None)."""
+    """One greedy step: the model it started from, every trial, the effect added (or None).
+
+    Examples
+    --------
+    >>> RoverStep("baseline", (), None).added is None
+    True
+    """
 
     model: str
     trials: tuple
@@ -276,6 +297,15 @@ class RoverLoopResult:
     runtime_s : float
     evaluations : int
         Model evaluations of every fit (solver iterations; Jacobians counted by validation.fitting's rule).
+
+    Examples
+    --------
+    Made by :func:`run_rover_loop` (minutes on the Scarecrow file):
+
+    >>> from validation.rover_level_scarecrow import scarecrow_data
+    >>> r = run_rover_loop(scarecrow_data()[0], workers=2)                     # doctest: +SKIP
+    >>> r.effects_added, r.baseline_fit.convergence.n_starts                  # doctest: +SKIP
+    ((), 5)
     """
 
     setup: RoverLoopSetup

@@ -22,7 +22,21 @@ DEFAULT_MAX_EFFECTS = 2
 
 
 def run_rover_level(args, say) -> int:
-    """Run the rover loop for parsed ``rovermob loop`` options ``args``; ``say`` prints progress. Returns 0."""
+    """Run the rover loop for parsed ``rovermob loop`` options ``args``; ``say`` prints progress. Returns 0.
+
+    Examples
+    --------
+    Through the command line (minutes on the Scarecrow file); a single-wheel option is refused at once:
+
+    >>> import contextlib, io
+    >>> from rovers.cli import main
+    >>> from validation.data import heverly_slip_path
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     code = main(["loop", heverly_slip_path(), "--out", "unused_out", "--folds", "3"])
+    >>> code, "--folds 3 does not apply to rover-level data" in err.getvalue()
+    (2, True)
+    """
     for flag, value in (("--folds", args.folds), ("--plates", args.plates), ("--fit", args.fit)):
         if value is not None:
             raise ValueError(f"{flag} {value!r} does not apply to rover-level data ({args.data}): the rover loop "

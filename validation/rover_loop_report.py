@@ -28,7 +28,15 @@ _Z95 = 1.959963984540054
 
 @dataclasses.dataclass(frozen=True)
 class Curves:
-    """Slip of the baseline and final models on a fine slope grid (rad), full-data and lower-half fits."""
+    """Slip of the baseline and final models on a fine slope grid (rad), full-data and lower-half fits.
+
+    Examples
+    --------
+    >>> c = Curves(np.radians([2.0, 4.0]), np.array([0.1, 0.2]), np.array([0.1, 0.2]), np.array([0.1, 0.25]),
+    ...            np.array([0.1, 0.2]))
+    >>> c.baseline_held_out[1]
+    np.float64(0.25)
+    """
 
     slope: np.ndarray
     baseline: np.ndarray
@@ -39,7 +47,16 @@ class Curves:
 
 def loop_curves(result) -> Curves:
     """The four curves of ``result`` (a :class:`validation.rover_loop.RoverLoopResult`) on :data:`CURVE_POINTS`
-    slopes spanning its data."""
+    slopes spanning its data.
+
+    Examples
+    --------
+    On a loop's result ``r`` (four model evaluations, about 2 s):
+
+    >>> c = loop_curves(r)                                                    # doctest: +SKIP
+    >>> c.slope.size                                                          # doctest: +SKIP
+    40
+    """
     s = result.setup.columns["slope"]
     grid = {"slope": np.linspace(float(s.min()), float(s.max()), CURVE_POINTS)}
 
@@ -51,7 +68,15 @@ def loop_curves(result) -> Curves:
 
 
 def interval95(fit, name):
-    """Wald 95 % interval [lo, hi] of a fitted parameter, or None (on a bound: no standard error)."""
+    """Wald 95 % interval [lo, hi] of a fitted parameter, or None (on a bound: no standard error).
+
+    Examples
+    --------
+    >>> import types
+    >>> fit = types.SimpleNamespace(values={"n_1": 0.4, "h_g": 0.0}, stderr={"n_1": 0.05, "h_g": None})
+    >>> [round(x, 4) for x in interval95(fit, "n_1")], interval95(fit, "h_g")
+    ([0.302, 0.498], None)
+    """
     se = fit.stderr.get(name)
     if se is None or not math.isfinite(se):
         return None
@@ -113,7 +138,14 @@ def _reasons(doc, found, path="", out=None):
 
 
 def rover_loop_document(result, curves: Curves) -> dict:
-    """The loop.json document of ``result`` (plain types; None where a value does not apply)."""
+    """The loop.json document of ``result`` (plain types; None where a value does not apply).
+
+    Examples
+    --------
+    >>> doc = rover_loop_document(r, loop_curves(r))                         # doctest: +SKIP
+    >>> doc["kind"], doc["channels"]                                          # doctest: +SKIP
+    ('rover_level', ['slip'])
+    """
     s = result.setup
     deg = np.degrees
     return {
@@ -146,7 +178,13 @@ def _p(x):
 
 
 def candidates_rows(result) -> list:
-    """Rows (step, effect, fitted value, held-out gain, Wilcoxon p, LR p, Delta AIC, verdict) of every trial."""
+    """Rows (step, effect, fitted value, held-out gain, Wilcoxon p, LR p, Delta AIC, verdict) of every trial.
+
+    Examples
+    --------
+    >>> candidates_rows(r)[0][:3]                                             # doctest: +SKIP
+    [1, 'grousers', 'h_g = 0.004402 m']
+    """
     rows = []
     for k, st in enumerate(result.steps, start=1):
         for t in st.trials:
@@ -160,7 +198,13 @@ def candidates_rows(result) -> list:
 
 
 def candidates_table(result) -> str:
-    """HTML table of every candidate's trial."""
+    """HTML table of every candidate's trial.
+
+    Examples
+    --------
+    >>> candidates_table(r).startswith("<table")                              # doctest: +SKIP
+    True
+    """
     return H.table(["step", "candidate", "fitted", "held-out gain", "Wilcoxon p", "LR p", "Delta AIC", "verdict"],
                    candidates_rows(result),
                    f"Candidates, one parameter each (multipass a switch). Rule: gain >= {result.setup.rule.min_gain} "
@@ -170,7 +214,13 @@ def candidates_table(result) -> str:
 
 def loop_figure(result, curves: Curves, path=None) -> str:
     """Slip against slope: data, baseline and final fits (left: all slopes; right: lower half fitted, upper half
-    predicted); the figure's HTML (and a PNG at ``path`` if given)."""
+    predicted); the figure's HTML (and a PNG at ``path`` if given).
+
+    Examples
+    --------
+    >>> "<img" in loop_figure(r, loop_curves(r), "slip.png")                 # doctest: +SKIP
+    True
+    """
     s = result.setup
     fig, axes = H.figure(1, 2, 11.0, 4.0)
     a = np.degrees(s.columns["slope"])
@@ -212,7 +262,13 @@ def _summary(result) -> str:
 
 
 def write_rover_loop_report(result, out_dir) -> dict:
-    """Write ``loop.json`` and ``report.html`` of ``result`` into ``out_dir``; returns {name: path}."""
+    """Write ``loop.json`` and ``report.html`` of ``result`` into ``out_dir``; returns {name: path}.
+
+    Examples
+    --------
+    >>> sorted(write_rover_loop_report(r, "out"))                             # doctest: +SKIP
+    ['loop.json', 'report.html']
+    """
     curves = loop_curves(result)
     doc = rover_loop_document(result, curves)
     found = {}
