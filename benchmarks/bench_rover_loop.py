@@ -44,7 +44,8 @@ def run_case(hidden: str, noise: float, seed: int) -> dict:
     want = [] if hidden == "none" else [hidden]
     return {"hidden": hidden, "noise": noise, "seed": seed, "named": named, "detected": named == want,
             "spurious": any(e not in want for e in named), "rms_before": r.baseline_held_out.rms_slip,
-            "rms_after": r.final_held_out.rms_slip, "runtime_s": time.perf_counter() - t0}
+            "rms_after": r.final_held_out.rms_slip, "runtime_s": time.perf_counter() - t0,
+            "verdicts": {t.effect: t.reason for t in r.steps[0].trials} if r.steps else {}}
 
 
 def table(records) -> str:
