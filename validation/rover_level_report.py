@@ -5,6 +5,9 @@ against the paper's fit (RMS slip error over 4-21 deg, highest slope climbed aga
 (sinkage against slip), and a reduced dynamic sweep (:mod:`validation.rover_level_sweep`: fresh-soil runs of
 :data:`DYNAMIC_DURATION` s at :data:`REPORT_SLOPES_DEG`) against the quasi-static climb on fresh soil. The full
 sweep (0-22 deg every 2 deg) is ``benchmarks/bench_rover_level.py``; its numbers are in docs/rover_level.md.
+Then the rover loop on the same file (:mod:`validation.rover_level_loop`: held-out RMS slip before and after,
+the accepted effects with 95 % intervals, the candidates' table) and the dynamic model re-run with the loop's
+final wheel and soil against the final quasi-static curve (within :data:`QS_TOLERANCE`).
 """
 from __future__ import annotations
 
