@@ -16,6 +16,7 @@ from scipy import stats
 import terra
 import validation.acceptance as acceptance
 import validation.rover_loop as rover_loop
+import validation.rover_loop_report as rover_loop_report
 from rovers.cli import main
 from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover
 from validation.fitting import Fit
@@ -221,7 +222,8 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert [s.added for s in r.steps] == ["slip_sinkage", None]
     assert [t.effect for t in r.steps[1].trials] == ["grousers"] and not r.steps[1].trials[0].accepted
     assert r.effects_added == ("slip_sinkage",) and r.final_held_out.score == 0.5
-    # the outputs: strict JSON, every null with its reason, the report's table
+    # the outputs: strict JSON, every null with its reason, the report's table (a coarse curve: speed only)
+    monkeypatch.setattr(rover_loop_report, "CURVE_POINTS", 6)
     paths = write_rover_loop_report(r, tmp_path)
     text = open(paths["loop.json"], encoding="utf-8").read()
     doc = json.loads(text)
@@ -237,6 +239,8 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
 
 @pytest.mark.slow
 def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error(tmp_path):
+    # one draw (seed 1) on which the held-out split can see n_1; the benchmark measures how often it can
+    # (benchmarks/bench_rover_loop.py: rarely, on other draws the lower half does not identify n_1)
     d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {"slip_sinkage": 0.4}, noise=0.005, seed=1)
     r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
     assert r.effects_added == ("slip_sinkage",)
@@ -252,4 +256,4 @@ def test_data_from_the_baseline_get_no_effect():
     assert r.effects_added == () and r.steps[0].trials[0].effect == "grousers"
     # the baseline recovers the soil, and its residual is the noise (RMS over 14 draws of sigma = 0.005)
     assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02 and abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
-    assert 0.5 * 0.005 < 0.01 * math.sqrt(r.baseline_fit.cost / 14) < 1.5 * 0.005
+    assert 0.5 * 0.005 < 0.01 * math.sqrt(r.baseline_fit.cost / SLOPES_DEG.size) < 1.5 * 0.005
