@@ -257,7 +257,8 @@ def _summary(result) -> str:
             f"n_agree {b.convergence.n_agree} of {b.convergence.n_starts} starts). Effects added: {added}. "
             f"Held-out RMS slip (upper half predicted from the lower): {result.baseline_held_out.rms_slip:.4f} -> "
             f"{result.final_held_out.rms_slip:.4f}; all slopes fitted: RMS "
-            f"{SLIP_SCALE * math.sqrt(b.cost / b.n_residuals):.4f} -> {SLIP_SCALE * math.sqrt(f.cost / f.n_residuals):.4f}."
+            f"{SLIP_SCALE * math.sqrt(b.cost / b.n_residuals):.4f} -> "
+            f"{SLIP_SCALE * math.sqrt(f.cost / f.n_residuals):.4f}."
             f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations).")
 
 

@@ -214,10 +214,11 @@ def test_reference_is_the_nested_refit_when_it_is_better(monkeypatch):
 
 def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path):
     costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
-             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + grousers", "all", ""): _cost_for(30.0),
+             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0),
+             ("baseline + grousers", "all", ""): _cost_for(30.0),
              ("baseline + slip_sinkage + grousers", "all", ""): _cost_for(2.0, _cost_for(30.0))}
-    losses = {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5), "baseline + grousers": np.full(9, 0.7),
-              "baseline + slip_sinkage + grousers": np.full(9, 0.45)}
+    losses = {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5),
+              "baseline + grousers": np.full(9, 0.7), "baseline + slip_sinkage + grousers": np.full(9, 0.45)}
     r, _ = _run(monkeypatch, costs, losses, candidates=("grousers", "slip_sinkage"), max_effects=2)
     assert [s.added for s in r.steps] == ["slip_sinkage", None]
     assert [t.effect for t in r.steps[1].trials] == ["grousers"] and not r.steps[1].trials[0].accepted
@@ -255,5 +256,6 @@ def test_data_from_the_baseline_get_no_effect():
     r = run_rover_loop(d, max_effects=1, candidates=("grousers",), baseline_sobol=0, candidate_sobol=0)
     assert r.effects_added == () and r.steps[0].trials[0].effect == "grousers"
     # the baseline recovers the soil, and its residual is the noise (RMS over 14 draws of sigma = 0.005)
-    assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02 and abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
+    assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02
+    assert abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
     assert 0.5 * 0.005 < 0.01 * math.sqrt(r.baseline_fit.cost / SLOPES_DEG.size) < 1.5 * 0.005
