@@ -369,8 +369,9 @@ def _planar_group(wheel, soil, t1, i, t2, pressure, normal_only, theta_0, has):
         j *= r_s
     else:
         j = shear_displacement(theta, t1, i, r_s)
+    # (phi may be per row, (k, 1): the validation loop's batched Jacobian; math.tan only takes a scalar)
     # Eq. (13): Janosi-Hanamoto shear stress, odd in j: tau = sign(j) (c + sigma tan phi)(1 - exp(-|j|/K))
-    tau = sigma * math.tan(soil.phi)
+    tau = sigma * (math.tan(soil.phi) if np.ndim(soil.phi) == 0 else np.tan(soil.phi))
     tau += soil.c
     mobilised = np.abs(j)
     np.negative(mobilised, out=mobilised)

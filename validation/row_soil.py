@@ -66,10 +66,12 @@ def row_soil(soil, per_row: dict) -> terra.Soil:
     if unknown:
         raise ValueError(f"per-row soil parameters {sorted(unknown)} are not among {ROW_PARAMETERS}")
     arrays = {k: np.asarray(v, dtype=float).reshape(-1) for k, v in per_row.items()}
-    N = len(next(iter(arrays.values())))
-    for k in range(N):
+    names = list(arrays)
+    # each distinct row once (a batched Jacobian tiles the data: a few distinct soils over many rows), in row order
+    _, first = np.unique(np.column_stack([arrays[k] for k in names]), axis=0, return_index=True)
+    for k in np.sort(first):
         try:
-            soil.replace(**{name: float(a[k]) for name, a in arrays.items()})
+            soil.replace(**{name: float(arrays[name][k]) for name in names})
         except ValueError as exc:
             raise ValueError(f"row {k}: {exc}") from None
     fields = {f.name: getattr(soil, f.name) for f in dataclasses.fields(soil)}

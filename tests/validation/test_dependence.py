@@ -9,7 +9,7 @@ from hypothesis import given, strategies as st
 from validation.dependence import DEPENDENT_PARAMETERS, dependence, family
 from validation.row_soil import row_soil
 from validation.wheel_model import WheelModel, baseline_values
-from validation.wheel_prediction import _predict_by_soil
+from validation.wheel_prediction import _predict_by_soil, _predict_group
 
 WHEEL, SOIL = terra.wheels.MER, terra.soils.get("dry_sand")
 COLS = {"slip": np.array([-0.4, 0.1, 0.3, 0.6, 0.85]), "normal_load": np.array([40.0, 60.0, 50.0, 80.0, 70.0]),
@@ -105,14 +105,21 @@ def test_batched_per_row_soils_equal_one_terra_call_per_soil(K, phi):
     v = base.start_values()
     per_row = {"K": np.array(K), "phi": np.array(phi)}
     batched = base.predict_rows(dict(v, K=np.array(K), phi=np.array(phi)), cols)
+    # the batched path itself (predict_rows falls back to one call per soil on a TypeError: a per-row phi
+    # once took that path silently, through terra's math.tan)
+    direct, _, _ = _predict_group(base, dict(v, K=np.array(K), phi=np.array(phi)), cols, per_row)
     one_by_one = _predict_by_soil(base, v, cols, per_row, 4)
     for c in CHANNELS:
         np.testing.assert_allclose(batched.outputs[c], one_by_one.outputs[c], rtol=1e-11, atol=1e-13)
+        np.testing.assert_allclose(direct[c], one_by_one.outputs[c], rtol=1e-11, atol=1e-13)
 
 
 def test_row_soil_refuses_a_row_outside_terras_range_naming_the_row():
     with pytest.raises(ValueError, match=r"row 2: soil shear modulus K = -0.01 m"):
         row_soil(SOIL, {"K": np.array([0.01, 0.02, -0.01])})
+    # rows repeated (a tiled batch, each distinct soil checked once): the first bad row is named
+    with pytest.raises(ValueError, match=r"row 3: soil friction angle phi = 2 rad"):
+        row_soil(SOIL, {"K": np.array([0.01, 0.01, 0.02, 0.02, 0.02]), "phi": np.array([0.3, 0.3, 0.5, 2.0, 2.0])})
 
 
 def test_describe_states_the_law_with_its_uncertainty():
