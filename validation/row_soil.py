@@ -3,9 +3,9 @@
 An effect that makes c, phi, K, a_0, a_1 or the shear radius a function of a covariate gives every row its own
 soil. terra's laws are numpy expressions that broadcast, so :func:`terra.steady_state` evaluates such rows in
 one batch when the parameters are arrays of shape (N, 1) (they broadcast against the contact nodes, shape
-(N, n)). :class:`RowSoil` carries such arrays: it is terra's own dataclass with the per-row values checked here,
-row by row, against terra's ranges (:func:`row_soil` builds a terra.Soil at each row's values) instead of
-terra's scalar checks. (A per-row wheel radius would not broadcast: it multiplies both (N,) sums and (N, n)
+(N, n)). :class:`RowSoil` carries such arrays: it is terra's own dataclass with the per-row values checked here
+against terra's ranges (:func:`row_soil` builds a terra.Soil at the rows that decide it, and names the first row
+terra refuses) instead of terra's scalar checks. (A per-row wheel radius would not broadcast: it multiplies both (N,) sums and (N, n)
 node arrays in terra's contact integrals; the loop solves such rows one radius at a time.) The loop uses them for
 speed only:
 :mod:`validation.wheel_prediction` falls back to one terra call per distinct soil when terra refuses arrays
@@ -66,17 +66,52 @@ def row_soil(soil, per_row: dict) -> terra.Soil:
     if unknown:
         raise ValueError(f"per-row soil parameters {sorted(unknown)} are not among {ROW_PARAMETERS}")
     arrays = {k: np.asarray(v, dtype=float).reshape(-1) for k, v in per_row.items()}
-    names = list(arrays)
-    # each distinct row once (a batched Jacobian tiles the data: a few distinct soils over many rows), in row order
-    _, first = np.unique(np.column_stack([arrays[k] for k in names]), axis=0, return_index=True)
-    for k in np.sort(first):
-        try:
-            soil.replace(**{name: float(arrays[name][k]) for name in names})
-        except ValueError as exc:
-            raise ValueError(f"row {k}: {exc}") from None
+    if any(_fails(soil, arrays, k) for k in _extreme_rows(soil, arrays)):
+        # name the first row terra refuses
+        for k in range(len(next(iter(arrays.values())))):
+            try:
+                soil.replace(**{name: float(a[k]) for name, a in arrays.items()})
+            except ValueError as exc:
+                raise ValueError(f"row {k}: {exc}") from None
     fields = {f.name: getattr(soil, f.name) for f in dataclasses.fields(soil)}
     fields.update({name: a[:, None] for name, a in arrays.items()})
     return RowSoil(**fields)
+
+
+def _extreme_rows(soil, arrays) -> list:
+    """The rows that decide whether terra accepts every row: terra's ranges of c, phi, K, a_0, a_1 are intervals,
+    coupled only by a_1 <= a_0 and a_0 + a_1 <= 1, so each parameter's smallest and largest row, the rows of the
+    largest a_1 - a_0 and a_0 + a_1, and the first non-finite row are enough (a batched Jacobian has N B rows,
+    all distinct under a dependence: checking each built N B terra soils per call, a third of its time).
+
+    Examples
+    --------
+    >>> _extreme_rows(terra.soils.get("dry_sand"), {"K": np.array([0.02, 0.01, 0.03]), "a_1": np.array([0.1, 0.2, 0.0])})
+    [1, 2]
+    """
+    rows = set()
+    for a in arrays.values():
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            rows.add(int(bad[0]))
+        else:
+            rows.update((int(np.argmin(a)), int(np.argmax(a))))
+    a_0 = arrays.get("a_0", soil.a_0)
+    a_1 = arrays.get("a_1", soil.a_1)
+    for coupled in (np.broadcast_to(a_1 - a_0, (len(next(iter(arrays.values()))),)),
+                    np.broadcast_to(a_0 + a_1, (len(next(iter(arrays.values()))),))):
+        if np.all(np.isfinite(coupled)):
+            rows.add(int(np.argmax(coupled)))
+    return sorted(rows)
+
+
+def _fails(soil, arrays, k) -> bool:
+    """terra refuses row k's soil."""
+    try:
+        soil.replace(**{name: float(a[k]) for name, a in arrays.items()})
+    except ValueError:
+        return True
+    return False
 
 
 def subset_soil(soil, index):

@@ -122,6 +122,25 @@ def test_row_soil_refuses_a_row_outside_terras_range_naming_the_row():
         row_soil(SOIL, {"K": np.array([0.01, 0.01, 0.02, 0.02, 0.02]), "phi": np.array([0.3, 0.3, 0.5, 2.0, 2.0])})
 
 
+@given(st.lists(st.tuples(st.floats(-0.01, 0.05), st.floats(-0.1, 1.7), st.floats(-0.1, 0.7), st.floats(-0.1, 0.6)),
+                min_size=1, max_size=6))
+def test_row_soil_refuses_exactly_the_rows_terra_refuses(rows):
+    per_row = {name: np.array([r[k] for r in rows]) for k, name in enumerate(("K", "phi", "a_0", "a_1"))}
+    first_bad = None
+    for k in range(len(rows)):        # the reference: terra's own checks, row by row
+        try:
+            SOIL.replace(**{name: float(a[k]) for name, a in per_row.items()})
+        except ValueError as exc:
+            first_bad = f"row {k}: {exc}"
+            break
+    if first_bad is None:
+        assert row_soil(SOIL, per_row).K.shape == (len(rows), 1)
+    else:
+        with pytest.raises(ValueError) as err:
+            row_soil(SOIL, per_row)
+        assert str(err.value) == first_bad
+
+
 def test_describe_states_the_law_with_its_uncertainty():
     e = dependence("K", "normal_load", COLS)
     assert e.describe({e.beta_name: 1.4}, {e.beta_name: 0.2}) == "K grows with normal load, K ∝ W^1.4 ± 0.2"
