@@ -227,7 +227,8 @@ def _integrate(wheel: Wheel, soil: Soil, theta_1, slip, theta_2, pressure, norma
     # Eq. (12) as a vector (terra.combined_shear); Eq. (13) on its magnitude, along it
     j_x, j_y = shear_displacement_vector(theta, t1, t2, rolling, slip_x, slip_y, r, r_s)
     K_y = soil.K if lateral_modulus is None else lateral_modulus
-    mobilised = None if K_y == soil.K else soil.K * np.hypot(j_x / soil.K, j_y / K_y)
+    # (np.all: K may be per row, (k, 1), in the validation loop's per-row soils)
+    mobilised = None if np.all(np.equal(K_y, soil.K)) else soil.K * np.hypot(j_x / soil.K, j_y / K_y)
     if history is not None:
         # the shear the rut keeps (terra.repetitive_shear): j_m = |j| + h_par (1 - exp(-|j| / K_e))
         h_x, h_y, K_e = (np.asarray(a, dtype=float)[..., None] for a in history)

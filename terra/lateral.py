@@ -127,12 +127,12 @@ def bulldozing_coefficients(phi: float) -> tuple[float, float]:
 
     Parameters
     ----------
-    phi : float
-        Internal friction angle, rad, > 0.
+    phi : float or ndarray
+        Internal friction angle, rad, > 0 (an array: one wedge per element).
 
     Returns
     -------
-    (float, float)
+    (float, float) or (ndarray, ndarray)
         D_1 and D_2 (dimensionless).
 
     Examples
@@ -143,9 +143,9 @@ def bulldozing_coefficients(phi: float) -> tuple[float, float]:
     """
     X_c = math.pi / 4 - phi / 2
     # Bekker / Ishigami bulldozing coefficients: D_1 = cot X_c + tan(X_c + phi), D_2 = cot X_c + cot^2 X_c / cot phi
-    D_1 = 1.0 / math.tan(X_c) + math.tan(X_c + phi)
-    D_2 = 1.0 / math.tan(X_c) + math.tan(phi) / math.tan(X_c) ** 2
-    return D_1, D_2
+    D_1 = 1.0 / np.tan(X_c) + np.tan(X_c + phi)
+    D_2 = 1.0 / np.tan(X_c) + np.tan(phi) / np.tan(X_c) ** 2
+    return (float(D_1), float(D_2)) if np.ndim(D_1) == 0 else (D_1, D_2)
 
 
 def side_wall_bulldozing(wheel, soil, lateral: LateralSoil, entry_angle, lateral_share, *, exit_angle=0.0):
@@ -188,7 +188,8 @@ def side_wall_bulldozing(wheel, soil, lateral: LateralSoil, entry_angle, lateral
                             np.minimum(theta_2, theta_1), none, none)
     # local sinkage of the rim h = r (cos theta - cos theta_1), no soil above the surface
     h = np.maximum(r * (np.cos(theta) - np.cos(theta_1)), 0.0)
-    D_1, D_2 = bulldozing_coefficients(max(soil.phi, 1e-9))
+    # (phi may be per row, (k, 1): the validation loop's per-row soils)
+    D_1, D_2 = bulldozing_coefficients(np.maximum(soil.phi, 1e-9))
     # Bekker bulldozing resistance on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2)
     R_b = D_1 * (soil.c * h + 0.5 * D_2 * lateral.unit_weight * h**2)
     # swept by the lateral share of the travel, opposing it

@@ -115,8 +115,10 @@ def predict_rows(model, values: dict, columns: dict) -> RowPrediction:
     if per_row and "shear_height" not in per_row:
         try:
             return RowPrediction(*_predict_group(model, v, columns, per_row))
-        except TypeError:
-            pass        # terra refused per-row arrays somewhere (e.g. a math function): one call per soil
+        except (TypeError, ValueError):
+            # terra refused per-row arrays somewhere (a math function: TypeError; a scalar max or if: ValueError):
+            # one call per soil (which raises a genuine bad value itself)
+            pass
     return _predict_by_soil(model, v, columns, per_row, N)
 
 

@@ -114,6 +114,21 @@ def test_batched_per_row_soils_equal_one_terra_call_per_soil(K, phi):
         np.testing.assert_allclose(direct[c], one_by_one.outputs[c], rtol=1e-11, atol=1e-13)
 
 
+@pytest.mark.parametrize("hidden", [None, "lateral_bulldozing", "multipass", "rate_dependence"])
+def test_per_row_soils_run_batched_under_declared_physics(hidden):
+    """A declared slip angle, pass index or velocity (terra's lateral, multipass, rate laws) takes per-row phi and
+    K in one batched call, equal to one terra call per soil (a per-row phi or K once raised inside terra.lateral)."""
+    from validation.loop_setup import prepare
+    from validation.synthetic import synthetic_data
+    s = prepare(synthetic_data(hidden, n_points=12, seed=3), None, None, None, 2, 0)
+    v = s.model.start_values()
+    per_row = {"phi": v["phi"] * np.linspace(0.8, 1.2, 12), "K": v["K"] * np.linspace(1.3, 0.7, 12)}
+    direct, _, _ = _predict_group(s.model, dict(v, **per_row), s.columns, per_row)
+    one_by_one = _predict_by_soil(s.model, v, s.columns, per_row, 12)
+    for c in s.channels:
+        np.testing.assert_allclose(direct[c], one_by_one.outputs[c], rtol=1e-11, atol=1e-13)
+
+
 def test_row_soil_refuses_a_row_outside_terras_range_naming_the_row():
     with pytest.raises(ValueError, match=r"row 2: soil shear modulus K = -0.01 m"):
         row_soil(SOIL, {"K": np.array([0.01, 0.02, -0.01])})
