@@ -34,8 +34,12 @@ CASES = ("none:0", "grouser:0", "slip_sinkage:0", "rear_contact:0", "multipass:0
          "lateral_bulldozing:0", "offset_drawbar_pull:0", "slip_shear_modulus:0")
 #: other designs: 36 points on slip levels; 48 points noise 1x; 48 points noise 2x; 60 points
 MORE = ("none:2", "grouser:3", "offset_drawbar_pull:8", "slip_sinkage:4")
-#: CPU seconds per case at 539f958 (before), filled from the run recorded in docs/validation.md
-BEFORE = {}
+#: CPU seconds per case at 539f958 (before the speed-up), measured 2026-12-17 on the shared 2-core machine (load
+#: 3-6) beside a run of the new code (docs/validation.md, "Runtime per data set")
+BEFORE = {"none:0": 6.0, "grouser:0": 26.3, "slip_sinkage:0": 65.9, "rear_contact:0": 51.9, "multipass:0": 54.3,
+          "rate_dependence:0": 43.2, "lateral_bulldozing:0": 9.1, "offset_drawbar_pull:0": 25.0,
+          "slip_shear_modulus:0": 89.8, "none:2": 5.9, "grouser:3": 33.1, "offset_drawbar_pull:8": 492.0,
+          "slip_sinkage:4": 102.4}
 
 
 def _unit_cost(data, seed: int) -> float:
