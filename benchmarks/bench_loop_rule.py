@@ -162,11 +162,14 @@ def main() -> int:
     print(f"\n{n_base} baseline-only cases, {len(effect_rows)} hidden effects with at least {n_eff} seeds each")
     print(f"all hidden effects: detection {100 * detection:.1f} % ({100 * detection_visible:.1f} % of the cases "
           f"whose baseline error exceeds {VISIBLE}x the noise); all cases: spurious {100 * spurious:.1f} % "
-          f"(targets >= 90 %, <= 5 %); wall {time.perf_counter() - t0:.0f} s on {args.workers} processes")
+          f"(targets >= 90 %, <= 5 %); " + (f"from the log {args.from_log}" if args.from_log else
+                                            f"wall {time.perf_counter() - t0:.0f} s on {args.workers} processes"))
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
                             cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip() or "unknown"
+    n_planned = args.seeds_baseline + args.seeds_effect * len([e for e in args.effects.split(",") if e])
     doc = {"commit": commit, "date": datetime.date.today().isoformat(),
-           "settings": (f"{n_base} baseline seeds run (of {args.seeds_baseline} asked), >= {n_eff} seeds per "
+           "settings": (f"{len(records)} of {n_planned} cases run; "
+                        f"{n_base} baseline seeds run (of {args.seeds_baseline} asked), >= {n_eff} seeds per "
                         f"hidden effect run (of {args.seeds_effect} asked); "
                         f"points {POINTS}, loads {LOADS}, noise x{NOISE_LEVELS}, slip grids random/levels with and "
                         "without skid points; 5 folds, at most 2 effects"),
