@@ -227,7 +227,8 @@ def _integrate(wheel: Wheel, soil: Soil, theta_1, slip, theta_2, pressure, norma
     # Eq. (12) as a vector (terra.combined_shear); Eq. (13) on its magnitude, along it
     j_x, j_y = shear_displacement_vector(theta, t1, t2, rolling, slip_x, slip_y, r, r_s)
     K_y = soil.K if lateral_modulus is None else lateral_modulus
-    mobilised = None if K_y == soil.K else soil.K * np.hypot(j_x / soil.K, j_y / K_y)
+    # (np.all: K may be per row, (k, 1), in the validation loop's per-row soils)
+    mobilised = None if np.all(np.equal(K_y, soil.K)) else soil.K * np.hypot(j_x / soil.K, j_y / K_y)
     if history is not None:
         # the shear the rut keeps (terra.repetitive_shear): j_m = |j| + h_par (1 - exp(-|j| / K_e))
         h_x, h_y, K_e = (np.asarray(a, dtype=float)[..., None] for a in history)
@@ -369,8 +370,9 @@ def _planar_group(wheel, soil, t1, i, t2, pressure, normal_only, theta_0, has):
         j *= r_s
     else:
         j = shear_displacement(theta, t1, i, r_s)
+    # (phi may be per row, (k, 1): the validation loop's batched Jacobian; math.tan only takes a scalar)
     # Eq. (13): Janosi-Hanamoto shear stress, odd in j: tau = sign(j) (c + sigma tan phi)(1 - exp(-|j|/K))
-    tau = sigma * math.tan(soil.phi)
+    tau = sigma * (math.tan(soil.phi) if np.ndim(soil.phi) == 0 else np.tan(soil.phi))
     tau += soil.c
     mobilised = np.abs(j)
     np.negative(mobilised, out=mobilised)
