@@ -161,7 +161,7 @@ def rover_level_section(ctx: dict):
                          "quasi-static rover model (statics with load transfer, terra at every wheel, one common "
                          "slip) predicts the paper's slope test without any fit to it (Heverly et al. 2013, J. "
                          "Field Robotics 30(6), 835-846). Assumptions that move the result:"),
-             H.paragraph("; ".join(ASSUMPTIONS))]
+             H.paragraph(" ".join(ASSUMPTIONS))]
     if ctx.get("dynamic"):
         points, qs = _dynamic(ctx, preds[0][1], say)
         diff = [abs(p.travel_slip - q) for p, q in zip(points, qs) if math.isfinite(p.travel_slip + q)]
