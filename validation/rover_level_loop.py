@@ -31,6 +31,7 @@ from importlib import resources
 
 import numpy as np
 
+from rovers.soil_file import SOIL_FORMAT
 from validation.rover_level_sweep import dynamic_sweep
 from validation.rover_loop import run_rover_loop
 
@@ -130,7 +131,7 @@ def final_rover_files(result, folder) -> tuple:
         fh.write(text)
     soil_path = os.path.join(folder, "loop_final_soil.toml")
     with open(soil_path, "w", encoding="utf-8") as fh:
-        fh.write("\n".join(['format = "rovermob soil"', "version = 1", 'name = "rover_loop_final"',
+        fh.write("\n".join([f'format = "{SOIL_FORMAT}"', "version = 1", 'name = "rover_loop_final"',
                             f'k_c = "{soil.k_c!r} N/m^(n+1)"', f'k_phi = "{soil.k_phi!r} N/m^(n+2)"',
                             f"n = {soil.n!r}", f'c = "{soil.c!r} Pa"', f'phi = "{v["phi"]!r} rad"',
                             f'K = "{v["K"]!r} m"', f"a_0 = {soil.a_0!r}", f"a_1 = {soil.a_1!r}"]) + "\n")
