@@ -8,8 +8,8 @@ from hypothesis import given, settings, strategies as st
 import terra
 from terra.rheology import RheologicalSoil
 from terra.tydex import (TydexChannel, TydexEntry, TydexError, TydexFile, format_tydex, measurement_file,
-                         parse_tydex, read_tydex, rheology_from_constants, soil_from_constants, wheel_from_constants,
-                         write_tydex)
+                         parse_tydex, read_tydex, rheology_from_constants, soil_constants, soil_from_constants,
+                         wheel_from_constants, write_tydex)
 
 NAMES = ["LONGSLIP", "FZW", "FXW", "SINKAGE", "DBPULL", "WHTORQUE", "SLIPANGL", "TRAJVELW"]
 UNITS = ["-", "%", "N", "kN", "m", "mm", "deg", "N m"]
@@ -102,3 +102,18 @@ def test_writer_refuses_what_does_not_fit_the_columns():
         format_tydex(t)
     with pytest.raises(ValueError, match="factor"):
         TydexChannel("FZW", "", "N", 0.0)
+
+
+@pytest.mark.parametrize("angle, ok", [(89.9, True), (90.0, False), (-0.1, False), (95.0, False)])
+def test_friction_angle_is_checked_in_the_files_degrees(angle, ok):
+    # FRICANGL is stored in degrees: an angle outside [0, 90) deg is named in degrees, before the conversion
+    soil = terra.soils.get("lete_sand")
+    entries = [e if e.key != "FRICANGL" else TydexEntry(e.key, e.description, e.unit, f"{angle!r}")
+               for e in soil_constants(soil)]
+    tdx = parse_tydex(format_tydex(TydexFile(constants=entries)))
+    if ok:
+        assert math.isclose(soil_from_constants(tdx).phi, math.radians(angle), rel_tol=1e-12)
+    else:
+        with pytest.raises(ValueError, match=r"FRICANGL \(internal friction angle phi\) = .* deg must lie in "
+                                             r"\[0, 90\) deg"):
+            soil_from_constants(tdx)
