@@ -276,23 +276,37 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
     cos, sin = np.cos(theta), np.sin(theta)
     tau_x, tau_y, exit_x, exit_y = _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma,
                                           reload_displacement, exit_shear)
-    # weighted sums of sigma and tau_x against cos and sin: one batched product, (k, 2, n) @ (k, n, 2)
-    sums = (np.concatenate([(w * sigma)[:, None], (w * tau_x)[:, None]], axis=1)
-            @ np.concatenate([cos[:, :, None], sin[:, :, None]], axis=2))
+    # the integrands as rows (sigma, tau_x, then tau_y and the side wall's where they enter) ...
+    rows = [sigma[:, None], tau_x[:, None]]
+    wall = None
+    if lateral is not None:
+        if tau_y is not None:
+            rows.append(tau_y[:, None])
+        wall = _bulldozing(r, sc, lateral, t1, t2, cos)
+        if wall is not None:
+            rows.append(wall[:, None])
+    # ... against the weights times cos, sin and 1 as columns: all weighted sums in one product, (k, m, n) @ (k, n, 3)
+    sums = np.concatenate(rows, axis=1) @ (w[:, :, None] * np.concatenate([cos[:, :, None], sin[:, :, None],
+                                                                          np.ones_like(cos)[:, :, None]], axis=2))
     # Eq. (15): F_z = r b int sigma cos + r_s b int tau sin
     F_z = r * b * sums[:, 0, 0] + r_s * b * sums[:, 1, 1]
     # Eq. (14): F = r_s b int tau cos;  Eq. (2): R = r b int sigma sin;  Eq. (16): F_d = F - R
     F = r_s * b * sums[:, 1, 0]
     R = r * b * sums[:, 0, 1]
     # Eq. (17): M = r_s^2 b int tau
-    M = r_s**2 * b * _add(w * tau_x, axis=1)
+    M = r_s**2 * b * sums[:, 1, 2]
     if lateral is None:
         F_y = np.zeros_like(F_z)
     else:
-        # lateral shear r_s b int tau_y, plus side-wall bulldozing
-        F_y = _bulldozing(r, sc, lateral, kin, t1, t2, theta, cos, w)
+        # side-wall bulldozing, swept by the lateral share sin(beta) of the travel and opposing it (on its own rule
+        # where the rear arc reaches beyond -theta_1) ...
+        if wall is None:
+            F_y = -kin.lateral_share * _wall_sum(r, sc, lateral, t1, t2)
+        else:
+            F_y = -kin.lateral_share * sums[:, -1, 2]
         if tau_y is not None:
-            F_y = F_y + r_s * b * _add(w * tau_y, axis=1)
+            # ... plus the lateral shear r_s b int tau_y
+            F_y = F_y + r_s * b * sums[:, 2, 2]
     return KernelForces(F_z, F - R, M, R, F_y, p_all[:, -1], exit_x, exit_y)
 
 
@@ -326,7 +340,8 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma, reload_displa
             exit_y = (-r * exit_turned * slip_y)[:, 0]
         size = np.hypot(j_x, j_y)
     # the displacement that mobilises the stress: |j| (anisotropic: |(j_x / K, j_y / K_y)| K) ...
-    j_m = size if planar or np.all(lateral.K_y == sc.K) else sc.K * np.hypot(j_x / sc.K, j_y / lateral.K_y)
+    isotropic = planar or (lateral.K_y == sc.K if np.ndim(sc.K) == 0 else bool(np.all(lateral.K_y == sc.K)))
+    j_m = size if isotropic else sc.K * np.hypot(j_x / sc.K, j_y / lateral.K_y)
     if kin.history_x is not None:
         h_x, h_y = kin.history_x[:, None], kin.history_y[:, None]
         along_hist = h_x * j_x + (0.0 if j_y is None else h_y * j_y)
@@ -336,8 +351,8 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma, reload_displa
         if exit_shear:
             exit_x, exit_y = _exit_history(exit_x, exit_y, kin.history_x, kin.history_y, reload_displacement)
     # Janosi-Hanamoto, Eq. (13), on the magnitude, along j: tau = (c + sigma tan phi)(1 - exp(-j_m/K)) j/|j|
-    # (where j = 0, j_m = 0 and tau = 0: the floored division gives 0)
-    scale = (sc.c + sigma * sc.tan_phi) * -np.expm1(-j_m / sc.K) / np.maximum(size, _TINY)
+    # (where j = 0, j_m = 0 and tau = 0: the floored division gives 0), as -(c + sigma tan phi) expm1(-j_m/K)
+    scale = (sigma * -sc.tan_phi - sc.c) * np.expm1(j_m / -sc.K) / np.maximum(size, _TINY)
     return scale * j_x, (None if j_y is None else scale * j_y), exit_x, exit_y
 
 
@@ -353,16 +368,26 @@ def _exit_history(exit_x, exit_y, h_x, h_y, reload_displacement):
     return factor * exit_x, factor * exit_y
 
 
-def _bulldozing(r, sc, lateral, kin, t1, t2, theta, cos, w):
-    """Side-wall bulldozing (terra.lateral.side_wall_bulldozing) on the nodes of the contact rule, or, where the
-    rear arc reaches beyond -theta_1 (h = 0 there, a kink), on the rule of [-min(theta_2, theta_1), theta_1]."""
+def _bulldozing(r, sc, lateral, t1, t2, cos):
+    """Integrand of the side-wall bulldozing (terra.lateral.side_wall_bulldozing), R_b (r - h cos theta), on the
+    nodes of the contact rule; None where the rear arc reaches beyond -theta_1 (h = 0 there, a kink: see
+    :func:`_wall_sum`)."""
     if t2 > 0.0 and (t2 > t1).any():
-        none = np.zeros((t1.shape[0], 0))
-        theta, w = contact_rule(t1, sc.a_0 * t1, np.minimum(t2, t1), none, none)
-        cos = np.cos(theta)
+        return None
+    return _wall_integrand(r, sc, lateral, t1, cos)
+
+
+def _wall_sum(r, sc, lateral, t1, t2):
+    """int R_b (r - h cos theta) on the rule of [-min(theta_2, theta_1), theta_1] (h = 0 beyond -theta_1)."""
+    none = np.zeros((t1.shape[0], 0))
+    theta, w = contact_rule(t1, sc.a_0 * t1, np.minimum(t2, t1), none, none)
+    return _add(w * _wall_integrand(r, sc, lateral, t1, np.cos(theta)), axis=1)
+
+
+def _wall_integrand(r, sc, lateral, t1, cos):
+    """R_b (r - h cos theta) at nodes with cosines ``cos``."""
     # local sinkage of the rim h = r (cos theta - cos theta_1), no soil above the surface
     h = np.maximum(r * (cos - np.cos(t1)), 0.0)
     # Bekker bulldozing resistance on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2)
     R_b = sc.D_1 * (sc.c * h + 0.5 * sc.D_2 * lateral.unit_weight * h**2)
-    # swept by the lateral share sin(beta) of the travel, opposing it
-    return -kin.lateral_share * _add(w * R_b * (r - h * cos), axis=1)
+    return R_b * (r - h * cos)

@@ -148,19 +148,28 @@ class _SoftSoilBase(GroundContact):
         """Rolling and slip ratios the shear laws see (:mod:`terra.combined_shear`; with the transient shear those of
         the contact deflection, :mod:`terra.transient_shear`) and the rates of the deflection states."""
         rim = self.radius * geo.omega
-        v_y = geo.v_y if self.lateral is not None else 0.0 * rim
-        rolling, slip_x, slip_y = slip_ratios(rim, geo.v_x, v_y, self.speed_floor)
         if not self.transient_shear:
+            v_y = geo.v_y if self.lateral is not None else 0.0 * rim
+            rolling, slip_x, slip_y = slip_ratios(rim, geo.v_x, v_y, self.speed_floor)
             return rolling, slip_x, slip_y, None
         # the deflection (u_bar_x, u_bar_y): adjacent columns of the states (StateLayout _SHEAR_STATES)
         first = self.state_layout.index("shear_x")
         u_bar = states[:, first:first + 2]
         contact = geo.z > 0
-        D = rim_speed_scale(rim, self.speed_floor)[:, None]
-        L = relaxation_length(theta_1, self.exit_angle * contact, self.radius)[:, None]
+        # rim-speed scale D = max(|r omega|, v_floor) and rolling ratio rho = r omega / D (terra.combined_shear; the
+        # slip ratios are those of the deflection below)
+        D = rim_speed_scale(rim, self.speed_floor)
+        rolling = rim / D
+        L = relaxation_length(theta_1, self.exit_angle * contact if self.exit_angle else 0.0, self.radius)
         # slip velocity v_s = (r omega - v_x, v_y) in contact, (k, 2)
-        v_s = np.where(contact[:, None], np.array([rim - geo.v_x, v_y]).T, 0.0)
+        v_s = np.zeros((len(rim), 2))
+        np.subtract(rim, geo.v_x, out=v_s[:, 0])
+        if self.lateral is not None:
+            v_s[:, 1] = geo.v_y
+        if not contact.all():
+            v_s[~contact] = 0.0
         # u_bar' = v_s - (D / L) u_bar; the laws see s = (1 - beta) u_bar / L + beta v_s / D
+        D, L = D[:, None], L[:, None]
         s = transient_slip_ratio(u_bar, v_s, D, L)
         return rolling, s[:, 0], s[:, 1], deflection_rate(u_bar, v_s, D, L)
 
@@ -227,7 +236,7 @@ class _SoftSoilBase(GroundContact):
         if self.wheel.grouser_count:
             grousers = self.wheel.grouser_count * (res.theta_1 + self.exit_angle * (geo.z > 0)) / (2 * np.pi)
         else:
-            grousers = np.zeros_like(res.theta_1)
+            grousers = np.zeros(k)
         return ContactParts(F_x=res.F_x, F_y=res.F_y, F_z=F_n, M=res.M, at_point=None, state_dot=state_dot,
                             rut_depth=res.z_s, entry_angle=res.theta_1, grousers_in_contact=grousers,
                             rolling_resistance=res.R, p_dyn=p_dyn)

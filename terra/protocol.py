@@ -199,6 +199,11 @@ class ContactParts:
     p_dyn: np.ndarray
 
 
+def _shape(a) -> tuple:
+    """np.shape without its Python wrapper for arrays (the hot path checks five shapes per call)."""
+    return a.shape if type(a) is np.ndarray else np.shape(a)
+
+
 class GroundContact:
     """Base of the wheel–ground models: the STI-style protocol (subclasses implement ``_forces``).
 
@@ -263,11 +268,11 @@ class GroundContact:
 
         The soft-soil models evaluate all k wheels in one fused pass (:mod:`terra.batch_contact`); only the
         shapes are checked here, the parameters were validated at construction."""
-        k = np.shape(positions)[0] if np.ndim(positions) == 2 else -1
+        k = _shape(positions)[0] if len(_shape(positions)) == 2 else -1
         for name, value, shape in (("positions", positions, (k, 3)), ("rotations", rotations, (k, 3, 3)),
                                    ("velocities", velocities, (k, 3)), ("angular_velocities", angular_velocities, (k, 3)),
                                    ("states", states, (k, self.n_states))):
-            if np.shape(value) != shape or k < 1:
+            if _shape(value) != shape or k < 1:
                 raise ValueError(f"{name} has shape {np.shape(value)}, expected {shape} (k wheels)")
         if frame not in FRAMES:
             raise ValueError(f"frame = {frame!r} is not one of {FRAMES}")

@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -235,9 +236,9 @@ class SoilMemory:
     shear_y: np.ndarray
     reload_fraction: float = 0.1
 
-    @property
+    @cached_property
     def virgin(self) -> bool:
-        """True where no wheel has passed anywhere in the query (no rut, no shear history)."""
+        """True where no wheel has passed anywhere in the query (no rut, no shear history); computed once."""
         return not (self.z_u.any() or self.z_s.any())
 
 
