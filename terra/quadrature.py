@@ -184,43 +184,73 @@ def contact_rule(theta_1, theta_m, theta_2, front, rear):
     ((1, 40), 1.0)
     """
     n_b = front.shape[-1]
-    sunk = theta_1 > 0
-    rear_on = 1.0 if sunk.all() else np.where(sunk, 1.0, 0.0)
-    u3, dw, v, wv = U3, DW, V, WV
-    first_front = front[..., :1] if n_b else theta_m
-    first_rear = rear[..., :1] if n_b else theta_m
-    span_f, span_r = theta_1 - first_front, first_rear + theta_2
-    # written into two preallocated arrays, piece by piece (large batches pay for the fresh memory pages of every
-    # temporary, a rover's six wheels for every numpy call)
-    shape = span_f.shape if np.shape(span_f) == np.shape(span_r) else np.broadcast_shapes(np.shape(span_f),
-                                                                                        np.shape(span_r))
-    n_half = N_NODES + n_b * N_PLAIN
-    theta, w = np.empty(shape[:-1] + (2 * n_half,)), np.empty(shape[:-1] + (2 * n_half,))
-    # the end-clustered pieces: theta = theta_1 - (theta_1 - b_1) u^3, theta = -theta_2 + (c_1 + theta_2) u^3
-    # (b_1 = theta_m, c_1 = theta_m without breaks)
-    t, wt = theta[..., :N_NODES], w[..., :N_NODES]
-    np.multiply(span_f, u3, out=t)
-    np.subtract(theta_1, t, out=t)
-    np.multiply(dw, span_f, out=wt)
-    t, wt = theta[..., n_half:n_half + N_NODES], w[..., n_half:n_half + N_NODES]
-    np.multiply(span_r, u3, out=t)
-    np.add(-theta_2, t, out=t)
-    np.multiply(dw, span_r, out=wt)
+    shapes = [getattr(a, "shape", ())[:-1] for a in (theta_1, theta_m, theta_2, front, rear)]
+    lead = shapes[0]
+    if any(s != lead for s in shapes[1:] if s):
+        lead = np.broadcast_shapes(*shapes)
+    # the region ends (theta_1, theta_m, theta_2, front breaks, rear breaks) as one row per wheel ...
+    ends = np.empty(lead + (3 + 2 * n_b,))
+    ends[..., 0:1], ends[..., 1:2], ends[..., 2:3] = theta_1, theta_m, theta_2
     if n_b:
-        # the plain pieces between the breaks: theta = lo + (hi - lo) v
-        ends_f = [front[..., k:k + 1] for k in range(n_b)] + [theta_m]
-        ends_r = [rear[..., k:k + 1] for k in range(n_b)] + [theta_m]
-        pieces = [(hi, lo, N_NODES + k * N_PLAIN) for k, (hi, lo) in enumerate(zip(ends_f[:-1], ends_f[1:]))]
-        pieces += [(hi, lo, n_half + N_NODES + k * N_PLAIN) for k, (lo, hi) in enumerate(zip(ends_r[:-1], ends_r[1:]))]
-        for hi, lo, at in pieces:
-            d = hi - lo
-            t, wt = theta[..., at:at + N_PLAIN], w[..., at:at + N_PLAIN]
-            np.multiply(d, v, out=t)
-            np.add(lo, t, out=t)
-            np.multiply(wv, d, out=wt)
-    if not isinstance(rear_on, float):
-        np.multiply(rear_on, w[..., n_half:], out=w[..., n_half:])
+        ends[..., 3:3 + n_b], ends[..., 3 + n_b:] = front, rear
+    # ... times the coefficients of every node and weight (:func:`rule_coefficients`): one product
+    rule = ends @ rule_coefficients(n_b)
+    n = rule.shape[-1] // 2
+    theta, w = rule[..., :n], rule[..., n:]
+    sunk = theta_1 > 0
+    if not sunk.all():
+        # no rear arc behind a wheel that has not sunk in
+        np.multiply(w[..., n // 2:], sunk, out=w[..., n // 2:])
     return theta, w
+
+
+@lru_cache(maxsize=8)
+def rule_coefficients(n_breaks: int) -> np.ndarray:
+    r"""Coefficients of the nodes and weights of :func:`contact_rule` in the region ends: every node and every
+    weight is a linear combination of θ_1, θ_m, θ_2 and the breaks, so the rule is ``ends @ coefficients``.
+
+    Rows: θ_1, θ_m, θ_2, the front breaks b_1..b_B, the rear breaks c_1..c_B; columns: the nodes, then the
+    weights, in the order of :func:`contact_rule`. The end-clustered pieces are
+
+    .. math:: \theta = (1 - u^3)\,\theta_1 + u^3 b_1, \quad w = 3u^2 w_u (\theta_1 - b_1) \quad\text{(front)},
+              \qquad \theta = -(1 - u^3)\,\theta_2 + u^3 c_1, \quad w = 3u^2 w_u (c_1 + \theta_2)
+              \quad\text{(rear)}
+
+    (b_1 = c_1 = θ_m without breaks), the plain pieces between lo and hi :math:`\theta = (1 - v)\,lo + v\,hi`,
+    :math:`w = w_v (hi - lo)`.
+
+    Examples
+    --------
+    >>> c = rule_coefficients(1)
+    >>> c.shape                         # (theta_1, theta_m, theta_2, b_1, c_1) x (60 nodes, 60 weights)
+    (5, 120)
+    >>> rule = np.array([0.5, 0.2, 0.1, 0.3, 0.0]) @ c
+    >>> round(float(rule[60:].sum()), 12), float(rule[:60].max()) <= 0.5    # the weights sum to theta_1 + theta_2
+    (0.6, True)
+    """
+    n_half = N_NODES + n_breaks * N_PLAIN
+    n = 2 * n_half
+    c = np.zeros((3 + 2 * n_breaks, 2 * n))
+    theta_1, theta_m, theta_2 = 0, 1, 2
+    front = [3 + k for k in range(n_breaks)] + [theta_m]
+    rear = [3 + n_breaks + k for k in range(n_breaks)] + [theta_m]
+    # front end piece from theta_1 down to b_1, rear end piece from -theta_2 up to c_1
+    ends = np.s_[:N_NODES]
+    c[theta_1, ends], c[front[0], ends] = 1.0 - U3, U3
+    c[theta_1, n:n + N_NODES], c[front[0], n:n + N_NODES] = DW, -DW
+    ends = np.s_[n_half:n_half + N_NODES]
+    c[theta_2, ends], c[rear[0], ends] = U3 - 1.0, U3
+    c[theta_2, n + n_half:n + n_half + N_NODES], c[rear[0], n + n_half:n + n_half + N_NODES] = DW, DW
+    # the plain pieces: front ones from hi = b_k down to lo = b_k+1 (theta_m last), rear ones from lo = c_k up
+    pieces = [(front[k + 1], front[k], N_NODES + k * N_PLAIN) for k in range(n_breaks)]
+    pieces += [(rear[k], rear[k + 1], n_half + N_NODES + k * N_PLAIN) for k in range(n_breaks)]
+    for lo, hi, at in pieces:
+        nodes = np.s_[at:at + N_PLAIN]
+        c[lo, nodes], c[hi, nodes] = 1.0 - V, V
+        nodes = np.s_[n + at:n + at + N_PLAIN]
+        c[lo, nodes], c[hi, nodes] = -WV, WV
+    c.setflags(write=False)
+    return c
 
 
 @lru_cache(maxsize=8)
