@@ -204,8 +204,11 @@ def _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e):
         front = [np.maximum(*front), np.minimum(*front)]
         rear = [np.minimum(*rear), np.maximum(*rear)]
     k = t1.shape[0]
-    front = np.concatenate(front, axis=1) if front else np.zeros((k, 0))
-    rear = np.concatenate(rear, axis=1) if rear else np.zeros((k, 0))
+    if n_b == 1:
+        front, rear = front[0], rear[0]
+    else:
+        front = np.concatenate(front, axis=1) if front else np.zeros((k, 0))
+        rear = np.concatenate(rear, axis=1) if rear else np.zeros((k, 0))
     theta, w = contact_rule(t1, theta_m, t2, front, rear)
     n_half = N_NODES + n_b * N_PLAIN
     if shared:
@@ -266,7 +269,9 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
     rolling, slip_x = kin.rolling[:, None], kin.slip_x[:, None]
     # Wong-Reece maximum-stress angle: theta_m = (a_0 + a_1 i) theta_1
     theta_m = (sc.a_0 + sc.a_1 * kin.slip[:, None]) * t1
-    e = rim_entry_weight(rolling)
+    # rim points enter at the front edge, e = 1, where every wheel turns forwards (rho = 1); else the smoothed e
+    forward = bool((rolling == 1.0).all())
+    e = 1.0 if forward else rim_entry_weight(rolling)
     theta, w, angles, index = _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e)
     # geometry of Fig. 1: z(theta) = r (cos theta - cos theta_1), as a product of sines; bottom z appended
     z_nodes = 2.0 * r * np.sin(0.5 * (t1 + angles)) * np.sin(0.5 * (t1 - angles))
@@ -274,7 +279,7 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
     p_all = pressure(np.concatenate([np.maximum(z_nodes, 0.0), z[:, None]], axis=1))
     sigma = p_all[:, :-1] if index is None else p_all[:, index]
     cos, sin = np.cos(theta), np.sin(theta)
-    tau_x, tau_y, exit_x, exit_y = _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma,
+    tau_x, tau_y, exit_x, exit_y = _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma,
                                           reload_displacement, exit_shear)
     # the integrands as rows (sigma, tau_x, then tau_y and the side wall's where they enter) ...
     rows = [sigma[:, None], tau_x[:, None]]
@@ -310,12 +315,13 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
     return KernelForces(F_z, F - R, M, R, F_y, p_all[:, -1], exit_x, exit_y)
 
 
-def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma, reload_displacement, exit_shear):
+def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma, reload_displacement, exit_shear):
     """Shear stress (tau_x, tau_y) at the nodes (terra.combined_shear, terra.repetitive_shear) and the shear
-    displacement at the exit (-theta_2, or zeros unless ``exit_shear``), (k,) each."""
-    rolling, slip_x = kin.rolling[:, None], kin.slip_x[:, None]
+    displacement at the exit (-theta_2, or zeros unless ``exit_shear``), (k,) each. ``forward``: every wheel turns
+    forwards (rho = e = 1)."""
+    rolling, slip_x = (1.0 if forward else kin.rolling[:, None]), kin.slip_x[:, None]
     sin_1 = np.sin(t1)
-    if (e == 1.0).all():
+    if forward:
         # rim points enter at the front edge (Eq. 12): turned angle theta_1 - theta, chord sin theta_1 - sin theta
         turned, chord = t1 - theta, sin_1 - sin
         exit_turned, exit_chord = t1 + t2, sin_1 + math.sin(t2)
@@ -324,8 +330,8 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, e, sigma, reload_displa
         turned = e * (t1 - theta) + (1.0 - e) * (theta + t2)
         chord = e * (sin_1 - sin) + (1.0 - e) * (sin + math.sin(t2))
         exit_turned, exit_chord = e * (t1 + t2), e * (sin_1 + math.sin(t2))
-    # Eq. (12) as a vector: j_x = r_s [(Delta - C) rho + C s_x]
-    j_x = r_s * ((turned - chord) * rolling + chord * slip_x)
+    # Eq. (12) as a vector: j_x = r_s [(Delta - C) rho + C s_x] (rho = 1: the product is skipped)
+    j_x = r_s * ((turned - chord if forward else (turned - chord) * rolling) + chord * slip_x)
     k = t1.shape[0]
     exit_x = (r_s * ((exit_turned - exit_chord) * rolling + exit_chord * slip_x))[:, 0] if exit_shear else np.zeros(k)
     exit_y = np.zeros(k)

@@ -173,15 +173,21 @@ class _SoftSoilBase(GroundContact):
         s = transient_slip_ratio(u_bar, v_s, D, L)
         return rolling, s[:, 0], s[:, 1], deflection_rate(u_bar, v_s, D, L)
 
-    def _evaluate_soil(self, geo, states, terrain, make_law, memory=None, exit_shear=False) -> _SoilResult:
+    def _entry_angle(self, geo):
+        """Sinkage clipped to [0, r] and the entry angle theta_1 of each wheel."""
+        z = np.minimum(np.maximum(geo.z, 0.0), self.radius)
+        # entry angle from the sinkage: z = r (1 - cos theta_1)
+        return z, np.arccos(1.0 - z / self.radius)
+
+    def _evaluate_soil(self, geo, states, terrain, make_law, memory=None, exit_shear=False,
+                       entry=None) -> _SoilResult:
         """Eqs. 14-17 (and the side force) for all wheels, blended between the forward-travelling branch and its
         mirror image (weight w of :func:`terra.contact_frame.travel_weight`); make_law(sc, z, memory, slip, rows)
         -> p(z'); ``memory`` the terrain's :class:`terra.terrain.SoilMemory` at the contact points if known;
-        ``exit_shear``: also the shear displacement the contact leaves (for a rut's history)."""
-        r, floor = self.radius, self.speed_floor
-        z = np.minimum(np.maximum(geo.z, 0.0), r)
-        # entry angle from the sinkage: z = r (1 - cos theta_1)
-        theta_1 = np.arccos(1.0 - z / r)
+        ``exit_shear``: also the shear displacement the contact leaves (for a rut's history); ``entry`` (z,
+        theta_1) of :meth:`_entry_angle` if known."""
+        floor = self.speed_floor
+        z, theta_1 = self._entry_angle(geo) if entry is None else entry
         pts = geo.point
         if memory is None:
             memory = self._memory(terrain, pts)
@@ -428,8 +434,9 @@ class RheologicalContact(_SoftSoilBase):
         # one soil, one unloading law: the element unloads along its elastic stiffness (k_0 = c_f, A_u = 0)
         return RepetitiveLoading(self.rheology.c_f, 0.0, terrain.repetitive_loading.shear_reload)
 
-    def _element(self, geo, p_dyn, memory):
-        """Contact pressure at the lowest point and d p_dyn / dt (switching rule plus rolling renewal)."""
+    def _element(self, geo, p_dyn, memory, theta_1):
+        """Contact pressure at the lowest point and d p_dyn / dt (switching rule plus rolling renewal); theta_1 the
+        entry angle."""
         rh = self.rheology
         z_el, z_dot = memory.z_s + geo.z, -geo.v_n
         # plastic memory of the soil arriving under the wheel: the front of the rim has loaded it quasi-statically to
@@ -441,7 +448,6 @@ class RheologicalContact(_SoftSoilBase):
         # switching rule and Eq. (20) (terra.rheology.element_response) on the larger of state and memory
         p, p_dot = element_response(np.maximum(p_dyn, p_cell), np.where(contact, z_el, 0.0), z_dot, rh)
         # ... plus renewal: rolling replaces the soil under the wheel at the rate |v_x| / l, l the contact length
-        theta_1 = np.arccos(1.0 - np.minimum(np.maximum(geo.z, 0.0), self.radius) / self.radius)
         length = np.maximum(self.radius * np.sin(theta_1), 0.05 * self.radius)
         p_dot = np.where(contact, p_dot + np.abs(geo.v_x) / length * (p_in - p_dyn), 0.0)
         return p, p_dot
@@ -478,17 +484,20 @@ class RheologicalContact(_SoftSoilBase):
 
         return make_law
 
-    def _soil_result(self, geo, states, terrain, memory=None, p=None, exit_shear=False) -> _SoilResult:
+    def _soil_result(self, geo, states, terrain, memory=None, p=None, exit_shear=False, entry=None) -> _SoilResult:
         if memory is None:
             memory = self._memory(terrain, geo.point)
+        if entry is None:
+            entry = self._entry_angle(geo)
         if p is None:
-            p = self._element(geo, self.state_layout.take(states, "p_dyn"), memory)[0]
-        return self._evaluate_soil(geo, states, terrain, self._law_factory(p), memory, exit_shear)
+            p = self._element(geo, self.state_layout.take(states, "p_dyn"), memory, entry[1])[0]
+        return self._evaluate_soil(geo, states, terrain, self._law_factory(p), memory, exit_shear, entry)
 
     def _forces(self, geo, states, terrain) -> ContactParts:
         memory = self._memory(terrain, geo.point)
         p_dyn = self.state_layout.take(states, "p_dyn")
-        p, p_dot = self._element(geo, p_dyn, memory)
-        res = self._soil_result(geo, states, terrain, memory, p)
+        entry = self._entry_angle(geo)
+        p, p_dot = self._element(geo, p_dyn, memory, entry[1])
+        res = self._soil_result(geo, states, terrain, memory, p, entry=entry)
         F_n = np.where(geo.z > 0, np.maximum(res.F_z, 0.0), 0.0)
         return self._parts(geo, res, F_n, p_dyn.copy(), p_dot[:, None])
