@@ -208,14 +208,29 @@ def regularised_slip(v_x, omega, radius: float, speed_floor: float):
     """
     rim = radius * omega
     abs_v, abs_rim = np.abs(v_x), np.abs(rim)
-    scale = np.maximum(np.maximum(abs_rim, abs_v), speed_floor)
-    # Eqs. (3)-(5), signed: i = (r omega - v)/max(|r omega|, |v|), floored at v_floor ...
-    slip = saturated_slip((rim - v_x) / scale)
+    slip = forward_slip(v_x, omega, radius, speed_floor)
     # linear forward weight w_l = (1 + (v_x + r omega)/max(|v_x| + |r omega|, v_floor))/2 ...
     w_l = 0.5 + 0.5 * (v_x + rim) / np.maximum(abs_v + abs_rim, speed_floor)
     # ... smoothed, w = 3 w_l^2 - 2 w_l^3 (flat at w_l = 0 and 1: C^1 across v_x = 0 and omega = 0)
     weight = w_l * w_l * (3.0 - 2.0 * w_l)
     return slip, weight
+
+
+def forward_slip(v_x, omega, radius: float, speed_floor: float):
+    r"""The slip i of :func:`regularised_slip` alone (the slip of the wheel rolling forwards; no branch weight).
+
+    .. math:: i = \operatorname{sat}\left(\frac{r\omega - v_x}{\max(|r\omega|, |v_x|, v_{floor})}\right)
+
+    Examples
+    --------
+    >>> np.round(forward_slip(np.array([0.8, -0.1]), np.array([10.0, 3.0]), 0.1, 1e-3), 12).tolist()
+    [0.2, 1.0]
+    """
+    rim = radius * omega
+    scale = np.maximum(np.maximum(np.abs(rim), np.abs(v_x)), speed_floor)
+    # Eqs. (3)-(5), signed: i = (r omega - v)/max(|r omega|, |v|), floored at v_floor, saturated at +-1
+    slip = saturated_slip((rim - v_x) / scale)
+    return slip
 
 
 def saturated_slip(raw):

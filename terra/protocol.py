@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from terra.contact_frame import contact_geometry, cross_rows, regularised_slip
+from terra.contact_frame import contact_geometry, cross_rows, forward_slip, regularised_slip
 
 #: the frames ``evaluate_many`` can hand its forces over in
 FRAMES = ("carrier", "world")
@@ -283,9 +283,12 @@ class GroundContact:
         force, torque = self._wrench(geo, parts, frame)
         # reported slip: mirrored for a wheel rolling backwards (centre and rim both backwards, or a locked wheel
         # sliding back); a wheel spinning forwards while its centre slides back reports full slip, +1
-        slip, weight = regularised_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)
-        backwards = (weight < 0.5) & (geo.omega <= 0.0)
-        out = ContactOutputs(in_contact=geo.z > 0, slip=np.where(backwards, -slip, slip), slip_angle=beta,
+        slip = forward_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)
+        turning_back = geo.omega <= 0.0
+        if turning_back.any():
+            backwards = (regularised_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)[1] < 0.5) & turning_back
+            slip = np.where(backwards, -slip, slip)
+        out = ContactOutputs(in_contact=geo.z > 0, slip=slip, slip_angle=beta,
                              sinkage=np.maximum(geo.z, 0.0), rut_depth=parts.rut_depth,
                              entry_angle=parts.entry_angle, grousers_in_contact=parts.grousers_in_contact,
                              contact_point=geo.point, contact_frame=geo.frame, normal_force=parts.F_z,

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from terra._checks import check_scalar
-from terra.contact_frame import regularised_slip
+from terra.contact_frame import forward_slip
 from terra.protocol import ContactParts, GroundContact, WheelState  # noqa: F401  (WheelState for the examples)
 from terra.rigid_ground import BurckhardtCurve, CoulombCurve, friction_circle
 
@@ -79,7 +79,7 @@ class RigidGroundContact(GroundContact):
         F_z = np.where(contact, np.maximum(self.stiffness * z - self.damping * geo.v_n, 0.0), 0.0)
         # mu(i) is odd in the slip, so the forward and mirrored branches coincide: F_x = mu_x F_z, continuous at
         # rest (i ~ slip velocity / v_floor there: regularised Coulomb friction)
-        slip = regularised_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)[0]
+        slip = forward_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)
         scale = np.maximum(np.maximum(np.abs(geo.v_x), np.abs(self.radius * geo.omega)), self.speed_floor)
         slip_y = np.minimum(np.maximum(geo.v_y / scale, -1.0), 1.0)
         # friction circle: one force along the slip vector, the curve at the resultant slip
