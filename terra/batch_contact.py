@@ -171,9 +171,11 @@ class KernelForces:
     exit_shear_y: np.ndarray
 
 
-def _reversal(t1, rolling, slip_x, e, t2):
-    """(theta_0, has) (k, 1) where a skidding wheel turning forwards (e = 1) has its shear reversal on the arc."""
-    if not ((slip_x < 0.0) & (rolling > 0.0)).any():   # only skidding (v_x / (r omega) > 1) can reverse the shear
+def _reversal(t1, rolling, slip_x, e, t2, forward):
+    """(theta_0, has) (k, 1) where a skidding wheel turning forwards (e = 1) has its shear reversal on the arc
+    (``forward``: every wheel turns forwards, rho = 1)."""
+    # only skidding (v_x / (r omega) > 1) can reverse the shear
+    if not ((slip_x < 0.0) if forward else (slip_x < 0.0) & (rolling > 0.0)).any():
         return None, None
     # velocity ratio k = v_x / (r omega) = (rho - s_x) / rho
     ratio = np.where((e == 1.0) & (rolling > 0.0), (rolling - slip_x) / np.where(rolling > 0.0, rolling, 1.0), 0.0)
@@ -183,7 +185,7 @@ def _reversal(t1, rolling, slip_x, e, t2):
     return theta_0[:, None], has[:, None]
 
 
-def _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e):
+def _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e, forward):
     """Nodes, weights, the angles where p is evaluated and the column index that spreads it onto the nodes."""
     front, rear = [], []
     kink = kink_sinkage(pressure)
@@ -193,7 +195,7 @@ def _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e):
             front.append(theta_k)
             rear.append(rear_image(theta_k, t1, theta_m, t2))
     shared = True
-    theta_0, has = _reversal(t1, rolling, slip_x, e, t2)
+    theta_0, has = _reversal(t1, rolling, slip_x, e, t2, forward)
     if has is not None:
         # split where a skidding wheel's shear reverses (tau has a kink in its 2nd derivative there)
         shared = False
@@ -272,7 +274,7 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
     # rim points enter at the front edge, e = 1, where every wheel turns forwards (rho = 1); else the smoothed e
     forward = bool((rolling == 1.0).all())
     e = 1.0 if forward else rim_entry_weight(rolling)
-    theta, w, angles, index = _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e)
+    theta, w, angles, index = _rule(t1, theta_m, t2, r, pressure, rolling, slip_x, e, forward)
     # geometry of Fig. 1: z(theta) = r (cos theta - cos theta_1), as a product of sines; bottom z appended
     z_nodes = 2.0 * r * np.sin(0.5 * (t1 + angles)) * np.sin(0.5 * (t1 - angles))
     # Wong-Reece: sigma(theta) = p(z(theta)) at every node and at the bottom of the rim

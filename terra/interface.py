@@ -463,6 +463,11 @@ class RheologicalContact(_SoftSoilBase):
             # steady state of Eq. (21), the quasi-static curve p_qs (terra.rheology.quasi_static_pressure)
             return np.where(z > 0.0, np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0), 0.0)
 
+        if mu_p <= 0.0:
+            def virgin(z):      # noqa: F811  (the same law: with mu_p <= 0 the curve is <= 0 wherever z <= 0)
+                # steady state of Eq. (21), p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v))
+                return np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0)
+
         def make_law(sc, z, memory, slip, rows):
             pick = (lambda a: a) if rows is None else (lambda a: a[rows])
             z, p_c = z[:, None], pick(p)[:, None]
@@ -475,9 +480,11 @@ class RheologicalContact(_SoftSoilBase):
                 kink = np.where(z_u > 0.0, z_u - z_s, z_0)
             shape_ref = shape(z)
             ok = shape_ref > floor
-            scale = np.where(ok, p_c / np.where(ok, shape_ref, 1.0), 0.0)
             if ok.all():
+                # sigma(z') = p * p_shape(z') / p_shape(z)
+                scale = p_c / shape_ref
                 return KinkedLaw(lambda zp: scale * shape(zp), kink)
+            scale = np.where(ok, p_c / np.where(ok, shape_ref, 1.0), 0.0)
             # sigma(z') = p * p_shape(z') / p_shape(z); linear shape where the quasi-static curve is still zero
             return KinkedLaw(lambda zp: np.where(ok, scale * shape(zp), p_c * zp / np.maximum(z, 1e-12)),
                              np.where(ok, kink, 0.0))
