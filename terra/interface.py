@@ -438,19 +438,22 @@ class RheologicalContact(_SoftSoilBase):
         """Contact pressure at the lowest point and d p_dyn / dt (switching rule plus rolling renewal); theta_1 the
         entry angle."""
         rh = self.rheology
-        z_el, z_dot = memory.z_s + geo.z, -geo.v_n
+        # depth of the element below the original surface (z_s = 0 in virgin soil)
+        z_el, z_dot = (geo.z if memory.virgin else memory.z_s + geo.z), -geo.v_n
         # plastic memory of the soil arriving under the wheel: the front of the rim has loaded it quasi-statically to
         # the present depth, on top of what it remembers (virgin: mu_p; a rut cell: its p_u)
         p_cell = np.where(memory.z_u > 0, np.maximum(memory.p_u, rh.mu_p), rh.mu_p)
         # steady state of Eq. (21), p_qs (terra.rheology.quasi_static_pressure), at the present depth
         p_in = np.maximum(p_cell, quasi_static_pressure(z_el, rh))
         contact = (geo.z > 0) | ((geo.z >= 0) & (z_dot > 0))
+        touching = bool(contact.all())
         # switching rule and Eq. (20) (terra.rheology.element_response) on the larger of state and memory
-        p, p_dot = element_response(np.maximum(p_dyn, p_cell), np.where(contact, z_el, 0.0), z_dot, rh)
+        p, p_dot = element_response(np.maximum(p_dyn, p_cell), z_el if touching else np.where(contact, z_el, 0.0),
+                                    z_dot, rh)
         # ... plus renewal: rolling replaces the soil under the wheel at the rate |v_x| / l, l the contact length
         length = np.maximum(self.radius * np.sin(theta_1), 0.05 * self.radius)
-        p_dot = np.where(contact, p_dot + np.abs(geo.v_x) / length * (p_in - p_dyn), 0.0)
-        return p, p_dot
+        p_dot = p_dot + np.abs(geo.v_x) / length * (p_in - p_dyn)
+        return p, (p_dot if touching else np.where(contact, p_dot, 0.0))
 
     def _law_factory(self, p):
         """make_law for :meth:`_evaluate_soil`: sigma(z') = p p_shape(z') / p_shape(z), kinked like p_shape."""

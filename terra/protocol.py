@@ -300,9 +300,10 @@ class GroundContact:
     def _wrench(geo, parts: ContactParts, frame: str):
         """Force and torque at the wheel centre in the frame asked for."""
         e = geo.frame
-        f_world = e[:, :, 0] * parts.F_x[:, None] + e[:, :, 1] * parts.F_y[:, None] + e[:, :, 2] * parts.F_z[:, None]
+        lateral = e[:, :, 1] * parts.F_y[:, None]
+        f_world = e[:, :, 0] * parts.F_x[:, None] + lateral + e[:, :, 2] * parts.F_z[:, None]
         # lateral force (and rigid ground's traction) act at the contact point; the soil's spin torque about the axle
-        at_point = parts.F_y[:, None] * e[:, :, 1]
+        at_point = lateral
         if parts.at_point is not None:
             at_point = at_point + parts.at_point
         tau_world = parts.M[:, None] * geo.rotation[:, :, 1] + cross_rows(geo.point - geo.centre, at_point)

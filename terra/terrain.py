@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 
@@ -220,12 +219,17 @@ class SoilMemory:
         soil.
     reload_fraction : float
         K_e / K of the repetitive shear (``RepetitiveLoading.shear_reload``).
+    virgin : bool
+        True where no wheel has passed anywhere in the query (no rut: z_u = z_s = 0 everywhere); computed from
+        z_u and z_s when not given (a terrain without memory states it).
 
     Examples
     --------
     >>> m = Terrain(FlatSurface(0.0), None).soil_memory(np.zeros(2), np.zeros(2))
-    >>> m.z_u.tolist(), m.shear_x.tolist()
-    ([0.0, 0.0], [0.0, 0.0])
+    >>> m.z_u.tolist(), m.shear_x.tolist(), m.virgin
+    ([0.0, 0.0], [0.0, 0.0], True)
+    >>> SoilMemory(np.zeros(1), np.array([0.01]), np.array([5e3]), np.ones(1), np.zeros(1), np.zeros(1)).virgin
+    False
     """
 
     z_s: np.ndarray
@@ -235,11 +239,11 @@ class SoilMemory:
     shear_x: np.ndarray
     shear_y: np.ndarray
     reload_fraction: float = 0.1
+    virgin: bool = None
 
-    @cached_property
-    def virgin(self) -> bool:
-        """True where no wheel has passed anywhere in the query (no rut, no shear history); computed once."""
-        return not (self.z_u.any() or self.z_s.any())
+    def __post_init__(self) -> None:
+        if self.virgin is None:
+            object.__setattr__(self, "virgin", not (self.z_u.any() or self.z_s.any()))
 
 
 # ---------------------------------------------------------------------------------------- plain terrain
@@ -276,7 +280,7 @@ class Terrain:
     def soil_memory(self, x, y) -> SoilMemory:
         """Virgin soil everywhere (:class:`SoilMemory` with zeros)."""
         zero = 0.0 * (np.asarray(x, dtype=float) + np.asarray(y, dtype=float))
-        return SoilMemory(zero, zero, zero, zero + 1.0, zero, zero)
+        return SoilMemory(zero, zero, zero, zero + 1.0, zero, zero, virgin=True)
 
     def __call__(self, x, y) -> TerrainSample:
         return TerrainSample(self.height(x, y), self.normal(x, y), self.soil(x, y))
