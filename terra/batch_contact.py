@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -292,29 +293,41 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
         wall = _bulldozing(r, sc, lateral, t1, t2, cos)
         if wall is not None:
             rows.append(wall[:, None])
-    # ... against the weights times cos, sin and 1 as columns: all weighted sums in one product, (k, m, n) @ (k, n, 3)
+    # ... against the weights times cos, sin and 1 as columns: all weighted sums in one product, (k, m, n) @ (k, n, 3),
+    # times r b (sigma), r_s b (tau_x, tau_y), r_s^2 b (tau_x against 1) and 1 (side wall)
     sums = np.concatenate(rows, axis=1) @ (w[:, :, None] * np.concatenate([cos[:, :, None], sin[:, :, None],
                                                                           np.ones_like(cos)[:, :, None]], axis=2))
+    sums *= _sum_factors(r, r_s, b, tau_y is not None, wall is not None)
     # Eq. (15): F_z = r b int sigma cos + r_s b int tau sin
-    F_z = r * b * sums[:, 0, 0] + r_s * b * sums[:, 1, 1]
+    F_z = sums[:, 0, 0] + sums[:, 1, 1]
     # Eq. (14): F = r_s b int tau cos;  Eq. (2): R = r b int sigma sin;  Eq. (16): F_d = F - R
-    F = r_s * b * sums[:, 1, 0]
-    R = r * b * sums[:, 0, 1]
+    F, R = sums[:, 1, 0], sums[:, 0, 1]
     # Eq. (17): M = r_s^2 b int tau
-    M = r_s**2 * b * sums[:, 1, 2]
+    M = sums[:, 1, 2]
     if lateral is None:
         F_y = np.zeros_like(F_z)
     else:
         # side-wall bulldozing, swept by the lateral share sin(beta) of the travel and opposing it (on its own rule
         # where the rear arc reaches beyond -theta_1) ...
-        if wall is None:
-            F_y = -kin.lateral_share * _wall_sum(r, sc, lateral, t1, t2)
-        else:
-            F_y = -kin.lateral_share * sums[:, -1, 2]
+        F_y = -kin.lateral_share * (_wall_sum(r, sc, lateral, t1, t2) if wall is None else sums[:, -1, 2])
         if tau_y is not None:
             # ... plus the lateral shear r_s b int tau_y
-            F_y = F_y + r_s * b * sums[:, 2, 2]
+            F_y = F_y + sums[:, 2, 2]
     return KernelForces(F_z, F - R, M, R, F_y, p_all[:, -1], exit_x, exit_y)
+
+
+@lru_cache(maxsize=16)
+def _sum_factors(r: float, r_s: float, b: float, lateral_shear: bool, side_wall: bool) -> np.ndarray:
+    """Factors of the weighted sums of :func:`soft_soil_forces` (rows sigma, tau_x, then tau_y and the side wall
+    where present; columns against cos, sin and 1): r b for sigma, r_s b for tau, r_s^2 b for M, 1 for the wall."""
+    rows = [[r * b, r * b, 0.0], [r_s * b, r_s * b, r_s**2 * b]]
+    if lateral_shear:
+        rows.append([0.0, 0.0, r_s * b])
+    if side_wall:
+        rows.append([0.0, 0.0, 1.0])
+    factors = np.array(rows)
+    factors.setflags(write=False)
+    return factors
 
 
 def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma, reload_displacement, exit_shear):

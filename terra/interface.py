@@ -103,6 +103,31 @@ class _SoilResult:
     exit_shear: object
 
 
+def _quasi_static_curve(rheology: RheologicalSoil):
+    """The quasi-static curve p_qs(z) of ``rheology`` (:func:`terra.rheology.quasi_static_pressure`, the same
+    numbers) as a function of z alone, for the contact's hot path: with mu_p <= 0 the curve is <= 0 wherever
+    z <= 0, so the clamp at 0 alone is the law there (no mask).
+
+    Examples
+    --------
+    >>> from terra.rheology import RheologicalSoil
+    >>> soil = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=-1.2e3)
+    >>> z = np.array([-0.01, 0.0, 0.0005, 0.002])
+    >>> bool(np.array_equal(_quasi_static_curve(soil)(z), quasi_static_pressure(z, soil)))
+    True
+    """
+    c_f, mu_v, mu_p, c_sum = rheology.c_f, rheology.mu_v, rheology.mu_p, rheology.c_f + rheology.mu_v
+    if mu_p > 0.0:
+        def p_qs(z):
+            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) for z > 0, else 0
+            return np.where(z > 0.0, np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0), 0.0)
+    else:
+        def p_qs(z):
+            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) (<= 0 for z <= 0)
+            return np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0)
+    return p_qs
+
+
 class _SoftSoilBase(GroundContact):
     """Shared soft-soil evaluation: terra's Eqs. 14–17 with a pressure law per wheel, plus the side force, for all
     wheels in one call of :func:`terra.batch_contact.soft_soil_forces`."""
@@ -420,6 +445,7 @@ class RheologicalContact(_SoftSoilBase):
             raise ValueError(f"rheology must be a terra.rheology.RheologicalSoil, got {type(rheology).__name__}")
         self.rheology = rheology
         self.state_layout = StateLayout(("p_dyn",) + (_SHEAR_STATES if transient_shear else ()))
+        self._p_qs = _quasi_static_curve(rheology)
 
     def initial_state(self) -> np.ndarray:
         state = np.zeros(self.n_states)
@@ -444,7 +470,7 @@ class RheologicalContact(_SoftSoilBase):
         # the present depth, on top of what it remembers (virgin: mu_p; a rut cell: its p_u)
         p_cell = np.where(memory.z_u > 0, np.maximum(memory.p_u, rh.mu_p), rh.mu_p)
         # steady state of Eq. (21), p_qs (terra.rheology.quasi_static_pressure), at the present depth
-        p_in = np.maximum(p_cell, quasi_static_pressure(z_el, rh))
+        p_in = np.maximum(p_cell, self._p_qs(z_el))
         contact = (geo.z > 0) | ((geo.z >= 0) & (z_dot > 0))
         touching = bool(contact.all())
         # switching rule and Eq. (20) (terra.rheology.element_response) on the larger of state and memory
@@ -459,17 +485,8 @@ class RheologicalContact(_SoftSoilBase):
         """make_law for :meth:`_evaluate_soil`: sigma(z') = p p_shape(z') / p_shape(z), kinked like p_shape."""
         rh = self.rheology
         floor = 1e-9 * max(rh.mu_v * self.radius, 1.0)
-        c_f, mu_v, mu_p, c_sum = rh.c_f, rh.mu_v, rh.mu_p, rh.c_f + rh.mu_v
-        z_0 = max(-mu_p / mu_v, 0.0)
-
-        def virgin(z):
-            # steady state of Eq. (21), the quasi-static curve p_qs (terra.rheology.quasi_static_pressure)
-            return np.where(z > 0.0, np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0), 0.0)
-
-        if mu_p <= 0.0:
-            def virgin(z):      # noqa: F811  (the same law: with mu_p <= 0 the curve is <= 0 wherever z <= 0)
-                # steady state of Eq. (21), p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v))
-                return np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0)
+        z_0 = max(-rh.mu_p / rh.mu_v, 0.0)
+        virgin = self._p_qs
 
         def make_law(sc, z, memory, slip, rows):
             pick = (lambda a: a) if rows is None else (lambda a: a[rows])

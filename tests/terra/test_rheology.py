@@ -8,6 +8,7 @@ from hypothesis import given, settings, strategies as st
 from scipy.integrate import solve_ivp
 
 import terra
+from terra.interface import _quasi_static_curve
 from terra.pressure_sinkage import bekker_pressure
 from terra.rheology import (RheologicalSoil, closed_form_pressure, contact_pressure, creep_time_constant,
                             fit_to_bekker, fresh_state, plastic_sinkage, pressure_rate, quasi_static_pressure,
@@ -185,3 +186,14 @@ def test_steady_rolling_pressure_is_eq22_after_its_transient_and_linear_in_the_r
     assert math.isclose(float(rolling_sinkage_rate(0.0, 0.4, 0.13, 0.05)), 0.05 * math.tan(0.4), rel_tol=1e-12)
     slow, fast = rolling_pressure_law(soil, 0.4, 0.13, 0.01), rolling_pressure_law(soil, 0.4, 0.13, 0.1)
     assert fast(0.005) > slow(0.005) > quasi_static_pressure(0.005, soil) and float(slow(0.0)) == 0.0
+
+
+@settings(max_examples=40)
+@given(st.floats(1e6, 1e9), st.floats(1e5, 1e7), st.floats(-2e4, 2e4),
+       st.lists(st.floats(-0.05, 0.1), min_size=1, max_size=8))
+def test_the_contact_copy_of_the_quasi_static_curve_is_the_public_law(c_f, mu_v, mu_p, z):
+    # terra.interface keeps p_qs fast for its hot path (no z > 0 mask when mu_p <= 0): the same numbers everywhere,
+    # on both sides of mu_p = 0 and of z = 0
+    soil = RheologicalSoil(c_f=c_f, eta=3e4, mu_v=mu_v, mu_p=mu_p)
+    z = np.array(z + [0.0, -mu_p / mu_v])
+    assert np.array_equal(_quasi_static_curve(soil)(z), quasi_static_pressure(z, soil))
