@@ -339,16 +339,20 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma, relo
     if forward:
         # rim points enter at the front edge (Eq. 12): turned angle theta_1 - theta, chord sin theta_1 - sin theta
         turned, chord = t1 - theta, sin_1 - sin
-        exit_turned, exit_chord = t1 + t2, sin_1 + math.sin(t2)
     else:
         # ... and at the rear edge for a wheel turning backwards, blended by e (terra.combined_shear.rim_path)
         turned = e * (t1 - theta) + (1.0 - e) * (theta + t2)
         chord = e * (sin_1 - sin) + (1.0 - e) * (sin + math.sin(t2))
-        exit_turned, exit_chord = e * (t1 + t2), e * (sin_1 + math.sin(t2))
     # Eq. (12) as a vector: j_x = r_s [(Delta - C) rho + C s_x] (rho = 1: the product is skipped)
     j_x = r_s * ((turned - chord if forward else (turned - chord) * rolling) + chord * slip_x)
     k = t1.shape[0]
-    exit_x = (r_s * ((exit_turned - exit_chord) * rolling + exit_chord * slip_x))[:, 0] if exit_shear else np.zeros(k)
+    if exit_shear:
+        # the same at the exit, theta = -theta_2
+        exit_turned, exit_chord = (t1 + t2, sin_1 + math.sin(t2)) if forward else \
+            (e * (t1 + t2), e * (sin_1 + math.sin(t2)))
+        exit_x = (r_s * ((exit_turned - exit_chord) * rolling + exit_chord * slip_x))[:, 0]
+    else:
+        exit_x = np.zeros(k)
     exit_y = np.zeros(k)
     planar = lateral is None or not kin.slip_y.any()
     if planar:
@@ -361,7 +365,7 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma, relo
             exit_y = (-r * exit_turned * slip_y)[:, 0]
         size = np.hypot(j_x, j_y)
     # the displacement that mobilises the stress: |j| (anisotropic: |(j_x / K, j_y / K_y)| K) ...
-    isotropic = planar or (lateral.K_y == sc.K if np.ndim(sc.K) == 0 else bool(np.all(lateral.K_y == sc.K)))
+    isotropic = planar or (lateral.K_y == sc.K if getattr(sc.K, "ndim", 0) == 0 else bool(np.all(lateral.K_y == sc.K)))
     j_m = size if isotropic else sc.K * np.hypot(j_x / sc.K, j_y / lateral.K_y)
     if kin.history_x is not None:
         h_x, h_y = kin.history_x[:, None], kin.history_y[:, None]

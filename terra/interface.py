@@ -263,7 +263,8 @@ class _SoftSoilBase(GroundContact):
         """ContactParts of the soil result (the state rates in the order of ``state_layout``)."""
         k = len(F_n)
         rates = [r for r in (extra_rates, res.deflection_rate) if r is not None]
-        state_dot = np.concatenate(rates, axis=1) if rates else np.zeros((k, 0))
+        # (one rate array is fresh: handed over as it is)
+        state_dot = (rates[0] if len(rates) == 1 else np.concatenate(rates, axis=1)) if rates else np.zeros((k, 0))
         if self.wheel.grouser_count:
             grousers = self.wheel.grouser_count * (res.theta_1 + self.exit_angle * (geo.z > 0)) / (2 * np.pi)
         else:
@@ -386,8 +387,10 @@ class SoftSoilContact(_SoftSoilBase):
         res = self._soil_result(geo, states, terrain)
         contact = geo.z > 0
         # soil pushes, never pulls: damping only while in contact, total normal force >= 0
-        F_n = np.where(contact, np.maximum(res.F_z - self.damping * geo.v_n, 0.0), 0.0)
-        return self._parts(geo, res, F_n, np.where(contact, res.p_bottom, 0.0), None)
+        F_n = np.maximum(res.F_z - self.damping * geo.v_n, 0.0)
+        if contact.all():
+            return self._parts(geo, res, F_n, res.p_bottom, None)
+        return self._parts(geo, res, np.where(contact, F_n, 0.0), np.where(contact, res.p_bottom, 0.0), None)
 
 
 class RheologicalContact(_SoftSoilBase):
