@@ -295,8 +295,8 @@ def soft_soil_forces(wheel, sc: SoilConstants, theta_1, kin: Kinematics, theta_2
             rows.append(wall[:, None])
     # ... against the weights times cos, sin and 1 as columns: all weighted sums in one product, (k, m, n) @ (k, n, 3),
     # times r b (sigma), r_s b (tau_x, tau_y), r_s^2 b (tau_x against 1) and 1 (side wall)
-    sums = np.concatenate(rows, axis=1) @ (w[:, :, None] * np.concatenate([cos[:, :, None], sin[:, :, None],
-                                                                          np.ones_like(cos)[:, :, None]], axis=2))
+    sums = np.concatenate(rows, axis=1) @ np.concatenate([(w * cos)[:, :, None], (w * sin)[:, :, None], w[:, :, None]],
+                                                         axis=2)
     sums *= _sum_factors(r, r_s, b, tau_y is not None, wall is not None)
     # Eq. (15): F_z = r b int sigma cos + r_s b int tau sin
     F_z = sums[:, 0, 0] + sums[:, 1, 1]
@@ -413,6 +413,6 @@ def _wall_integrand(r, sc, lateral, t1, cos):
     """R_b (r - h cos theta) at nodes with cosines ``cos``."""
     # local sinkage of the rim h = r (cos theta - cos theta_1), no soil above the surface
     h = np.maximum(r * (cos - np.cos(t1)), 0.0)
-    # Bekker bulldozing resistance on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2)
-    R_b = sc.D_1 * (sc.c * h + 0.5 * sc.D_2 * lateral.unit_weight * h**2)
+    # Bekker bulldozing resistance on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2) = h (D_1 c + D_1 D_2 gamma h / 2)
+    R_b = h * (sc.D_1 * sc.c + (0.5 * sc.D_1 * sc.D_2 * lateral.unit_weight) * h)
     return R_b * (r - h * cos)
