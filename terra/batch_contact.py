@@ -413,6 +413,6 @@ def _wall_integrand(r, sc, lateral, t1, cos):
     """R_b (r - h cos theta) at nodes with cosines ``cos``."""
     # local sinkage of the rim h = r (cos theta - cos theta_1), no soil above the surface
     h = np.maximum(r * (cos - np.cos(t1)), 0.0)
-    # Bekker bulldozing resistance on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2) = h (D_1 c + D_1 D_2 gamma h / 2)
+    # Bekker bulldozing on the side wall: R_b = D_1 (c h + D_2 gamma h^2 / 2) = h (D_1 c + D_1 D_2 gamma h / 2)
     R_b = h * (sc.D_1 * sc.c + (0.5 * sc.D_1 * sc.D_2 * lateral.unit_weight) * h)
     return R_b * (r - h * cos)
