@@ -298,7 +298,7 @@ def travel_weight(v_x, speed_floor: float):
     [1.0, 0.5, 0.0, 0.84375]
     """
     if v_x.min(initial=np.inf) >= speed_floor:
-        return np.ones_like(v_x)            # every wheel travels forwards faster than v_floor
+        return np.ones(v_x.shape)           # every wheel travels forwards faster than v_floor
     # linear travel weight w_l = (1 + v_x / max(|v_x|, v_floor)) / 2 ...
     w_l = 0.5 + 0.5 * v_x / np.maximum(np.abs(v_x), speed_floor)
     # ... smoothed, w = 3 w_l^2 - 2 w_l^3 (flat at w_l = 0 and 1)

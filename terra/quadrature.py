@@ -125,6 +125,10 @@ def front_break(theta_1, theta_m, z_k, radius: float):
     >>> round(float(t), 12), float(front_break(0.5, 0.2, 0.0, 0.13))
     (0.3, 0.2)
     """
+    if isinstance(z_k, float) and z_k > 0.0:
+        # one kink below the surface for every wheel: cos theta_1 + z_k / r > -1, only the upper clip can act
+        theta_k = np.arccos(np.minimum(np.cos(theta_1) + z_k / radius, 1.0))
+        return np.where((theta_k > theta_m) & (theta_k < theta_1), theta_k, theta_m)
     z_k = np.asarray(z_k, dtype=float)
     c = np.cos(theta_1) + z_k / radius
     # z(theta) = r (cos theta - cos theta_1) = z_k, solved for theta

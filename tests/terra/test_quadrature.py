@@ -54,6 +54,15 @@ def test_the_rear_image_of_a_front_break_carries_its_stress(theta_1, m_frac, the
     np.testing.assert_allclose(theta[0, shared_stress_index(1)][n_half:], star[0], atol=1e-13)
 
 
+@settings(max_examples=50)
+@given(st.lists(st.floats(0.0, 1.5), min_size=1, max_size=6), st.floats(0.0, 1.0), st.floats(1e-9, 0.3))
+def test_one_kink_for_all_wheels_gives_the_breaks_of_per_wheel_kinks(theta_1, m_frac, z_k):
+    # front_break takes a float kink (the rheological curve's threshold) on a shorter path: the same angles
+    t1 = np.array(theta_1)[:, None]
+    tm = m_frac * t1
+    assert np.array_equal(front_break(t1, tm, z_k, 0.13), front_break(t1, tm, np.full_like(t1, z_k), 0.13))
+
+
 def test_a_kink_outside_the_front_region_is_no_break():
     assert front_break(0.5, 0.2, 0.13 * (np.cos(0.1) - np.cos(0.5)), 0.13) == 0.2     # behind theta_m
     assert front_break(0.5, 0.2, -1.0, 0.13) == 0.2 and front_break(0.5, 0.2, 0.0, 0.13) == 0.2
