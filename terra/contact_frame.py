@@ -52,8 +52,9 @@ def cross_rows(a, b):
     >>> cross_rows(np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]])).tolist()
     [[0.0, 0.0, 1.0]]
     """
-    a2, b2 = np.concatenate([a, a], axis=1), np.concatenate([b, b], axis=1)
-    return a2[:, 1:4] * b2[:, 2:5] - a2[:, 2:5] * b2[:, 1:4]
+    # [a, a, b, b] in one array: a's shifts at [1:4], [2:5], b's at [7:10], [8:11]
+    ab = np.concatenate([a, a, b, b], axis=1)
+    return ab[:, 1:4] * ab[:, 8:11] - ab[:, 2:5] * ab[:, 7:10]
 
 
 @dataclass(frozen=True, slots=True)
