@@ -19,7 +19,9 @@ before the speed-ups of issue 13; imported beside the present terra by ``benchma
 same cases built with each, timed alternately (``--alternations`` of 50 calls each side, the best of each side),
 and the largest difference of their forces (the speed-ups change no number).
 
-Run: ``python benchmarks/bench_interface.py [--baseline REV] [--alternations 20]``.
+Run: ``python benchmarks/bench_interface.py [--baseline REV] [--alternations 20]``; ``--baseline`` :data:`ISSUE16_REV`
+compares with the contact before issue 16's laws (combined and transient shear, the kink split; the issue allows
+1.20x).
 """
 from __future__ import annotations
 
@@ -44,6 +46,8 @@ from terra.transient_shear import relaxation_length, rim_speed_scale
 
 #: main before the speed-ups of issue 13 (the rover-flat benchmark's "before")
 BASELINE_REV = "8f4ed87"
+#: main before issue 16's contact laws
+ISSUE16_REV = "e730658"
 
 
 def cpu_us(fn, number: int = 300, repeat: int = 7) -> float:
