@@ -192,69 +192,69 @@ def contact_rule(theta_1, theta_m, theta_2, front, rear):
     lead = shapes[0]
     if any(s != lead for s in shapes[1:] if s):
         lead = np.broadcast_shapes(*shapes)
-    # the region ends (theta_1, theta_m, theta_2, front breaks, rear breaks) as one row per wheel ...
+    # the region ends (theta_1, theta_m, -theta_2, front breaks, rear breaks) as one row per wheel ...
     ends = np.empty(lead + (3 + 2 * n_b,))
-    ends[..., 0:1], ends[..., 1:2], ends[..., 2:3] = theta_1, theta_m, theta_2
+    ends[..., 0:1], ends[..., 1:2], ends[..., 2:3] = theta_1, theta_m, -theta_2
     if n_b:
         ends[..., 3:3 + n_b], ends[..., 3 + n_b:] = front, rear
-    # ... times the coefficients of every node and weight (:func:`rule_coefficients`): one product
-    rule = ends @ rule_coefficients(n_b)
-    n = rule.shape[-1] // 2
-    theta, w = rule[..., :n], rule[..., n:]
+    # ... gathered onto the nodes as the start and the signed length of each node's piece (:func:`rule_pieces`):
+    # theta = start + length * node, w = length * weight (theta_1 - (theta_1 - b_1) u^3 and 3 u^2 w_u (theta_1 - b_1)
+    # at the front end, the same numbers as piece by piece)
+    pieces = rule_pieces(n_b)
+    start = np.take(ends, pieces.start, axis=-1)
+    length = np.take(ends, pieces.end, axis=-1) - start
+    theta, w = start + length * pieces.node, length * pieces.weight
     sunk = theta_1 > 0
     if not sunk.all():
         # no rear arc behind a wheel that has not sunk in
-        np.multiply(w[..., n // 2:], sunk, out=w[..., n // 2:])
+        n_half = theta.shape[-1] // 2
+        np.multiply(w[..., n_half:], sunk, out=w[..., n_half:])
     return theta, w
 
 
+@dataclass(frozen=True)
+class RulePieces:
+    """Where each node of :func:`contact_rule` lies: on the piece from the region end ``start`` to ``end``
+    (columns of (theta_1, theta_m, -theta_2, front breaks, rear breaks)), at ``node`` (u^3 or v) of its length, with
+    the weight ``weight`` per unit (signed) length. Arrays of shape (2 (N_NODES + B N_PLAIN),)."""
+
+    start: np.ndarray
+    end: np.ndarray
+    node: np.ndarray
+    weight: np.ndarray
+
+
 @lru_cache(maxsize=8)
-def rule_coefficients(n_breaks: int) -> np.ndarray:
-    r"""Coefficients of the nodes and weights of :func:`contact_rule` in the region ends: every node and every
-    weight is a linear combination of θ_1, θ_m, θ_2 and the breaks, so the rule is ``ends @ coefficients``.
+def rule_pieces(n_breaks: int) -> RulePieces:
+    r"""The pieces of :func:`contact_rule` with ``n_breaks`` breaks per region, node by node.
 
-    Rows: θ_1, θ_m, θ_2, the front breaks b_1..b_B, the rear breaks c_1..c_B; columns: the nodes, then the
-    weights, in the order of :func:`contact_rule`. The end-clustered pieces are
-
-    .. math:: \theta = (1 - u^3)\,\theta_1 + u^3 b_1, \quad w = 3u^2 w_u (\theta_1 - b_1) \quad\text{(front)},
-              \qquad \theta = -(1 - u^3)\,\theta_2 + u^3 c_1, \quad w = 3u^2 w_u (c_1 + \theta_2)
-              \quad\text{(rear)}
-
-    (b_1 = c_1 = θ_m without breaks), the plain pieces between lo and hi :math:`\theta = (1 - v)\,lo + v\,hi`,
-    :math:`w = w_v (hi - lo)`.
+    Every node is :math:`\theta = s + (e - s)\,x` and its weight :math:`w = (e - s)\,\omega` on the piece from s
+    to e: the front end piece runs from θ_1 to b_1 with x = u^3, ω = −3u^2 w_u (so θ = θ_1 − (θ_1 − b_1) u^3,
+    w = 3u^2 w_u (θ_1 − b_1)), the rear end piece from −θ_2 to c_1 with x = u^3, ω = 3u^2 w_u, the plain pieces
+    from lo to hi with x = v, ω = w_v (b_1 = c_1 = θ_m without breaks).
 
     Examples
     --------
-    >>> c = rule_coefficients(1)
-    >>> c.shape                         # (theta_1, theta_m, theta_2, b_1, c_1) x (60 nodes, 60 weights)
-    (5, 120)
-    >>> rule = np.array([0.5, 0.2, 0.1, 0.3, 0.0]) @ c
-    >>> round(float(rule[60:].sum()), 12), float(rule[:60].max()) <= 0.5    # the weights sum to theta_1 + theta_2
-    (0.6, True)
+    >>> p = rule_pieces(1)          # the first node on theta_1 -> b_1, the last on c_1 -> theta_m
+    >>> p.start.shape, int(p.start[0]), int(p.end[0]), int(p.start[-1]), int(p.end[-1])
+    ((60,), 0, 3, 4, 1)
     """
-    n_half = N_NODES + n_breaks * N_PLAIN
-    n = 2 * n_half
-    c = np.zeros((3 + 2 * n_breaks, 2 * n))
-    theta_1, theta_m, theta_2 = 0, 1, 2
+    theta_1, theta_m, minus_theta_2 = 0, 1, 2
     front = [3 + k for k in range(n_breaks)] + [theta_m]
     rear = [3 + n_breaks + k for k in range(n_breaks)] + [theta_m]
-    # front end piece from theta_1 down to b_1, rear end piece from -theta_2 up to c_1
-    ends = np.s_[:N_NODES]
-    c[theta_1, ends], c[front[0], ends] = 1.0 - U3, U3
-    c[theta_1, n:n + N_NODES], c[front[0], n:n + N_NODES] = DW, -DW
-    ends = np.s_[n_half:n_half + N_NODES]
-    c[theta_2, ends], c[rear[0], ends] = U3 - 1.0, U3
-    c[theta_2, n + n_half:n + n_half + N_NODES], c[rear[0], n + n_half:n + n_half + N_NODES] = DW, DW
-    # the plain pieces: front ones from hi = b_k down to lo = b_k+1 (theta_m last), rear ones from lo = c_k up
-    pieces = [(front[k + 1], front[k], N_NODES + k * N_PLAIN) for k in range(n_breaks)]
-    pieces += [(rear[k], rear[k + 1], n_half + N_NODES + k * N_PLAIN) for k in range(n_breaks)]
-    for lo, hi, at in pieces:
-        nodes = np.s_[at:at + N_PLAIN]
-        c[lo, nodes], c[hi, nodes] = 1.0 - V, V
-        nodes = np.s_[n + at:n + at + N_PLAIN]
-        c[lo, nodes], c[hi, nodes] = -WV, WV
-    c.setflags(write=False)
-    return c
+    ones, plain = np.ones(N_NODES, dtype=np.intp), np.ones(N_PLAIN, dtype=np.intp)
+    # front: the end piece theta_1 -> b_1, then b_k+1 -> b_k (lo -> hi); rear: -theta_2 -> c_1, then c_k -> c_k+1
+    start = [theta_1 * ones] + [front[k + 1] * plain for k in range(n_breaks)]
+    end = [front[0] * ones] + [front[k] * plain for k in range(n_breaks)]
+    start += [minus_theta_2 * ones] + [rear[k] * plain for k in range(n_breaks)]
+    end += [rear[0] * ones] + [rear[k + 1] * plain for k in range(n_breaks)]
+    node = [U3] + [V] * n_breaks
+    weight = [-DW] + [WV] * n_breaks + [DW] + [WV] * n_breaks
+    pieces = RulePieces(np.concatenate(start), np.concatenate(end), np.concatenate(node + node),
+                        np.concatenate(weight))
+    for a in (pieces.start, pieces.end, pieces.node, pieces.weight):
+        a.setflags(write=False)
+    return pieces
 
 
 @lru_cache(maxsize=8)
