@@ -216,7 +216,14 @@ def contact_rule(theta_1, theta_m, theta_2, front, rear):
 class RulePieces:
     """Where each node of :func:`contact_rule` lies: on the piece from the region end ``start`` to ``end``
     (columns of (theta_1, theta_m, -theta_2, front breaks, rear breaks)), at ``node`` (u^3 or v) of its length, with
-    the weight ``weight`` per unit (signed) length. Arrays of shape (2 (N_NODES + B N_PLAIN),)."""
+    the weight ``weight`` per unit (signed) length. Arrays of shape (2 (N_NODES + B N_PLAIN),).
+
+    Examples
+    --------
+    >>> p = rule_pieces(0)                      # no breaks: theta_1 -> theta_m, then -theta_2 -> theta_m
+    >>> sorted(set(p.start.tolist())), sorted(set(p.end.tolist())), p.node.shape
+    ([0, 2], [1], (40,))
+    """
 
     start: np.ndarray
     end: np.ndarray
