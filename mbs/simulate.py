@@ -171,6 +171,10 @@ class SimulationResult:
     n_rhs : int
         Every right-hand-side evaluation: the solver's ``nfev`` plus the finite-difference Jacobian columns of the
         stiff solvers and the evaluations for ``outputs`` (the measure of the cost of a run).
+    step_size : float or None
+        The step size [s] the solver had settled on before the end of ``t_span`` cut its last step short (the
+        step it would take next, BDF's and Radau's ``h_abs``, else the last step), a ``first_step`` for a run
+        continued from here; None when no step was taken.
 
     Examples
     --------
@@ -196,6 +200,7 @@ class SimulationResult:
     t_events: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
     n_rhs: int = 0
+    step_size: float | None = None
 
     @property
     def success(self) -> bool:
@@ -255,6 +260,7 @@ class _Problem:
         self.bad_in_step = 0  # non-finite evaluations since the last accepted step
         self.max_steps = 200_000
         self.n_eval = 0  # every evaluation (solver steps, Jacobian columns, outputs)
+        self.settled_step = None  # the solver's step size before the end of t_span cut it (mbs.stepping) [s]
         if n_extra and loads is None:
             raise ValueError("extra states need a loads function returning Loads.extra_rate")
         # fixed base, no loads, no prescribed joints, no extra states, q = q_joint: u is dq/dt as it stands
@@ -494,6 +500,7 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         t=t_arr, y=y_arr, state_names=system.state_names + extra_names, status=status, message=message,
         nfev=int(solver.nfev), njev=int(getattr(solver, "njev", 0)), nlu=int(getattr(solver, "nlu", 0)),
         t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out, n_rhs=problem.n_eval,
+        step_size=problem.settled_step,
     )
 
 

@@ -59,6 +59,13 @@ def _events_in_step(events, g_old, t_old, t_new, y_new, dense, t_events):
     return t_stop
 
 
+def _settled_step(solver):
+    """The step [s] ``solver`` would take next: the implicit solvers' ``h_abs``, else the last step's size."""
+    h = getattr(solver, "h_abs", None)
+    h = solver.step_size if h is None else h
+    return float(h) if h is not None and np.isfinite(h) and h > 0.0 else None
+
+
 class _NoSolver:
     """Stands in for a solver whose construction failed (its first right-hand side raised)."""
 
@@ -111,6 +118,8 @@ def integrate_steps(problem, t0, t1, y0, method, options, events, t_eval):
             break
         t_new, y_new = solver.t, solver.y.copy()
         problem.bad_in_step = 0
+        if solver.status != "finished":  # the last step is cut short by t1: the one before tells the step size
+            problem.settled_step = _settled_step(solver)
         n_steps += 1
         if n_steps > problem.max_steps:
             status, message = -1, (f"stopped after {problem.max_steps} steps at t = {t_new:.6g} s (mean step "

@@ -185,8 +185,10 @@ class Integration:
     output sampling; ``fallback`` integrators (method, rtol, atol) to retry a chunk with when ``method`` fails in
     it; ``landing`` [s]: the first seconds (a touch-down from zero sinkage) are integrated with ``fallback``
     first; ``carry_jacobian``: each chunk's stiff solver starts from the last Jacobian of the chunk before
-    (:class:`mbs.simulate.JacobianCache`); ``batched_loads``: contacts of a Jacobian's columns and of the output
-    samples in one call (:meth:`rovers.coupling.RoverCoupling.many`). The last two False: the reference path.
+    (:class:`mbs.simulate.JacobianCache`); ``carry_step``: and from the step size the chunk before had settled on
+    (instead of a fresh start with scipy's initial step, two short order-1 steps of about 0.01 s in each chunk);
+    ``batched_loads``: contacts of a Jacobian's columns and of the output samples in one call
+    (:meth:`rovers.coupling.RoverCoupling.many`). The three False: the reference path.
     ``min_mean_step`` [s]: a chunk whose accepted steps average less than this has stalled; it fails (the next
     integrator of ``fallback`` retries it; after the last the run stops ``failed``) instead of grinding on.
 
@@ -205,6 +207,7 @@ class Integration:
     fallback: tuple = (("LSODA", 1e-4, 1e-6),)
     landing: float = 0.0
     carry_jacobian: bool = True
+    carry_step: bool = True
     batched_loads: bool = True
     min_mean_step: float = 5e-5
 

@@ -285,6 +285,7 @@ def run(prepared: PreparedRun, progress=None) -> RunOutput:
     prescribed = rover.prescribed()
     samples = _Samples(len(sys0.state_names) + len(names))
     status, message, nfev, n_rhs, n_jac = "completed", "reached the end of the run", 0, 0, 0
+    settled = None  # (method, step size [s]) the last chunk's solver had settled on: the next one starts there
     start = last_report = time.perf_counter()
     t = 0.0
     while t < scenario.duration - 1e-12:
@@ -301,9 +302,11 @@ def run(prepared: PreparedRun, progress=None) -> RunOutput:
         max_steps = max(1000, int(math.ceil((t1 - t) / options.min_mean_step)))
         for method, rtol, atol in tries:
             t_eval = np.linspace(t, t1, max(2, int(round((t1 - t) / options.dt_out)) + 1))
+            first_step = _first_step(settled, method, t1 - t, options)
             res = simulate(system, (t, t1), q, u, loads=loads, z0=z, extra_names=names, prescribed=prescribed,
                            events=events, method=method, rtol=rtol, atol=atol, max_step=options.max_step,
-                           t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps)
+                           t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps, first_step=first_step)
+            settled = None if res.step_size is None or res.status < 0 else (method, res.step_size)
             nfev += res.nfev
             n_rhs += res.n_rhs
             n_jac += res.njev
@@ -340,6 +343,15 @@ def run(prepared: PreparedRun, progress=None) -> RunOutput:
     n_jac -= 0 if jacobian is None else jacobian.reused
     return RunOutput(t_all, y_all, sys0.state_names + names, out_all, status, message, wall, nfev, g_all, n_rhs,
                      n_jac)
+
+
+def _first_step(settled, method: str, span: float, options) -> float | None:
+    """The first step [s] of a chunk ``span`` s long integrated with ``method``: the step size the chunk before
+    settled on (``settled``: (method, step) or None) when it ran the same method and ``options.carry_step``, within
+    ``span`` and ``options.max_step``; else None (the solver picks its own, scipy's ``select_initial_step``)."""
+    if not options.carry_step or settled is None or settled[0] != method:
+        return None
+    return min(settled[1], span, options.max_step)
 
 
 def _event_stop(res, rules) -> tuple:
