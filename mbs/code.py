@@ -19,7 +19,10 @@ import json
 import math
 from dataclasses import asdict, dataclass
 
-__all__ = ["GeneratedSource", "Block", "FunctionLayout", "GeneratedCode", "compile_source", "CODE_VERSION"]
+import numpy as np
+
+__all__ = ["GeneratedSource", "Block", "FunctionLayout", "GeneratedCode", "compile_source", "CODE_VERSION",
+           "NUMPY_NAMESPACE"]
 
 #: bump when the generated layout changes, so stale cache entries are not loaded
 CODE_VERSION = "mbs-codegen-2"
@@ -164,8 +167,16 @@ _NAMESPACE = {k: getattr(math, k) for k in dir(math) if not k.startswith("_")}
 _NAMESPACE.update({"abs": abs, "min": min, "max": max})
 
 
-def compile_source(generated: GeneratedSource):
-    """Compile a :class:`GeneratedSource` into a function (``math`` functions in its namespace).
+#: the ``math`` names of the generated code as numpy's elementwise functions (the same source over arrays)
+NUMPY_NAMESPACE = {**_NAMESPACE, "sin": np.sin, "cos": np.cos, "tan": np.tan, "sqrt": np.sqrt, "exp": np.exp,
+                   "log": np.log, "asin": np.arcsin, "acos": np.arccos, "atan": np.arctan, "atan2": np.arctan2,
+                   "sinh": np.sinh, "cosh": np.cosh, "tanh": np.tanh, "fabs": np.abs, "abs": np.abs,
+                   "min": None, "max": None}
+
+
+def compile_source(generated: GeneratedSource, namespace=None):
+    """Compile a :class:`GeneratedSource` into a function (``math`` functions in its namespace, or ``namespace``:
+    :data:`NUMPY_NAMESPACE` evaluates it elementwise on arrays, :mod:`mbs.batch`).
 
     Examples
     --------
@@ -173,6 +184,6 @@ def compile_source(generated: GeneratedSource):
     >>> compile_source(src)([0.0])
     (0.0,)
     """
-    namespace = dict(_NAMESPACE)
+    namespace = dict(_NAMESPACE if namespace is None else namespace)
     exec(compile(generated.source, f"<mbs-generated {generated.name}>", "exec"), namespace)
     return namespace[generated.name]

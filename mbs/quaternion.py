@@ -23,7 +23,7 @@ import math
 
 import numpy as np
 
-__all__ = ["rotation_matrix", "quaternion_rate", "from_euler", "to_euler"]
+__all__ = ["rotation_matrix", "rotation_matrices", "quaternion_rate", "quaternion_rates", "from_euler", "to_euler"]
 
 
 def rotation_matrix(e) -> np.ndarray:
@@ -46,6 +46,53 @@ def rotation_matrix(e) -> np.ndarray:
         s * (e1 * e2 + e0 * e3), 1.0 - s * (e1 * e1 + e3 * e3), s * (e2 * e3 - e0 * e1),
         s * (e1 * e3 - e0 * e2), s * (e2 * e3 + e0 * e1), 1.0 - s * (e1 * e1 + e2 * e2),
     ]).reshape(3, 3)
+
+
+def rotation_matrices(e: np.ndarray) -> np.ndarray:
+    """:func:`rotation_matrix` of m quaternions at once: ``e`` (4, m), rows e0..e3 -> (m, 3, 3).
+
+    .. math:: R = (e_0^2 - \\mathbf e^T\\mathbf e) I + 2\\,\\mathbf e\\mathbf e^T + 2 e_0 [\\mathbf e]_\\times
+
+    Examples
+    --------
+    >>> e = np.array([[1.0, 0.0, 0.0, 0.0], [0.9, 0.1, -0.3, 0.2]]).T
+    >>> R = rotation_matrices(e)
+    >>> R.shape, bool(np.allclose(R[1], rotation_matrix(e[:, 1]), rtol=0.0, atol=1e-15))
+    ((2, 3, 3), True)
+    """
+    e0, e1, e2, e3 = e
+    s = 2.0 / (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)  # normalisation: R of e / |e|
+    # Euler parameters to direction cosines (Schaub & Junkins 2003, Eq. 3.79)
+    return np.array([
+        1.0 - s * (e2 * e2 + e3 * e3), s * (e1 * e2 - e0 * e3), s * (e1 * e3 + e0 * e2),
+        s * (e1 * e2 + e0 * e3), 1.0 - s * (e1 * e1 + e3 * e3), s * (e2 * e3 - e0 * e1),
+        s * (e1 * e3 - e0 * e2), s * (e2 * e3 + e0 * e1), 1.0 - s * (e1 * e1 + e2 * e2),
+    ]).T.reshape(-1, 3, 3)
+
+
+def quaternion_rates(e: np.ndarray, w: np.ndarray, k_norm: float = 1.0) -> np.ndarray:
+    """:func:`quaternion_rate` of m quaternions ``e`` (4, m) and body-axis angular velocities ``w`` (3, m) at
+    once -> (4, m).
+
+    .. math:: \\dot e = \\tfrac12\\, e \\otimes (0, \\omega) + k\\,(1 - e^T e)\\, e
+
+    Examples
+    --------
+    >>> e, w = np.array([[1.0, 0.0, 0.0, 0.0], [0.9, 0.1, -0.3, 0.2]]).T, np.array([[0.0, 0.0, 2.0], [0.3, -1, 2]]).T
+    >>> rates = quaternion_rates(e, w)
+    >>> rates[:, 0].tolist(), bool(np.allclose(rates[:, 1], quaternion_rate(e[:, 1], w[:, 1]), rtol=0.0, atol=1e-15))
+    ([0.0, 0.0, 0.0, 1.0], True)
+    """
+    e0, e1, e2, e3 = e
+    wx, wy, wz = w
+    c = k_norm * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3))
+    # Euler-parameter kinematic equation (Schaub & Junkins 2003, Eq. 3.104) plus normalisation term
+    return np.array([
+        0.5 * (-e1 * wx - e2 * wy - e3 * wz) + c * e0,
+        0.5 * (e0 * wx - e3 * wy + e2 * wz) + c * e1,
+        0.5 * (e3 * wx + e0 * wy - e1 * wz) + c * e2,
+        0.5 * (-e2 * wx + e1 * wy + e0 * wz) + c * e3,
+    ])
 
 
 def quaternion_rate(e, w, k_norm: float = 1.0) -> np.ndarray:

@@ -36,6 +36,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from .batch import ColumnBatch
 from .coupling import BatchedLoads
 from .jacobian import JacobianCache
 from .quaternion import to_euler, rotation_matrix
@@ -266,6 +267,8 @@ class _Problem:
         # fixed base, no loads, no prescribed joints, no extra states, q = q_joint: u is dq/dt as it stands
         self._lean = (loads is None and not system.floating and not system.n_p and not n_extra
                       and system.n_q == system.n_u)
+        # a Jacobian's columns all at once with numpy (mbs.batch), with batched loads; None: column by column
+        self._batch = ColumnBatch.of(system) if self.many is not None and not self._lean else None
 
     def motion(self, t):
         if not self.prescribed:
@@ -365,7 +368,17 @@ class _Problem:
         """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian.
 
         With batched loads (:class:`mbs.coupling.BatchedLoads`) the loads of all m columns come from one call
-        of ``loads.many`` (the mechanics stays per column); else column by column."""
+        of ``loads.many``, and the mechanics of all m with numpy over the columns (:class:`mbs.batch.ColumnBatch`;
+        a batch it cannot take, or a model it does not apply to, goes column by column, the mechanics per
+        column); else column by column."""
+        if self._batch is not None:
+            c = self._batch.kinematics(t, Y, self.motion(t))
+            qp, up = self.motion(t)[:2]
+            states = [State(t, c.Q[k], c.U[k], c.Z[k], points, qp, up) for k, points in enumerate(c.points)]
+            dy = self._batch.derivatives(c, self.many(states), self.n_extra)
+            if dy is not None:
+                self.n_eval += Y.shape[1]
+                return dy
         out = np.empty(Y.shape)
         many = self.many
         if many is None or self._lean or not self.s.n_points:

@@ -75,6 +75,22 @@ def test_the_coupling_is_a_batched_loads_and_its_batch_equals_single_calls(mer):
     assert np.allclose(batched, single, rtol=1e-12, atol=1e-12)
 
 
+def test_a_jacobians_columns_in_one_batch_equal_the_column_by_column_ones(mer):
+    """mbs.batch.ColumnBatch on MER (floating base, prescribed steering, contacts, drives): every state perturbed
+    alone, quaternion and joint angles included, gives the right-hand sides of the column-by-column path."""
+    ground = SixWheelGround(soft_soil(SAND, 3.71, mer.wheel), Terrain(FlatSurface(0.0), SAND))
+    coupling = RoverCoupling(mer, ground, mer.drive, DriveCommand("speed", (0.3,) * 6))
+    fun = rhs_function(mer.system, loads=coupling, prescribed=mer.prescribed(), extra_names=coupling.layout.names)
+    assert fun._batch is not None
+    q0, u0 = mer.pressed_in_state(np.full(6, 0.02))
+    u0 = u0 + 0.05 * np.random.default_rng(4).standard_normal(u0.size)
+    y = np.concatenate([q0, u0, coupling.initial_state() + 1e-3])
+    Y = y[:, None] + np.diag(1e-6 * (1.0 + np.abs(y)))
+    batched = fun.columns(0.5, Y)
+    single = np.column_stack([fun(0.5, Y[:, k].copy()) for k in range(Y.shape[1])])
+    assert np.allclose(batched, single, rtol=1e-10, atol=1e-12 * np.abs(single).max())
+
+
 def test_forces_reach_mbs_in_world_axes(mer):
     """terra hands the force over in world axes (``frame="world"``), equal to R times its carrier-frame force
     (the STI convention); a wheel tilted about its axle must see the same world force as an upright one."""
