@@ -145,6 +145,7 @@ class ColumnBatch:
         self.s = system
         self.eom = _Generated(system.code.functions["eom"])
         self.points = _Generated(system.code.functions["points"])
+        self.bodies = _Generated(system.code.functions["bodies"])
         self._sqrt_d = np.sqrt(system._d)[:, None]
 
     @classmethod
@@ -204,6 +205,37 @@ class ColumnBatch:
             parts.append(self._extra_rates(loads, n_extra))
         dy = np.concatenate(parts, axis=1)
         return dy.T if np.all(np.isfinite(dy)) else None
+
+    def energies_and_points(self, Y: np.ndarray, QP: np.ndarray, UP: np.ndarray):
+        """Kinetic and gravitational potential energy (m,) [J] and the world positions of the points (m, n_points,
+        3) [m] of the states Y (n, m); ``QP``, ``UP`` (n_p, m) the prescribed coordinates and rates at each (the
+        output samples of a run, :func:`mbs.simulate._outputs`; :meth:`mbs.system.System.energy` state by state).
+
+        .. math:: T = \\tfrac12 \\sum_b m_b v_b^2 + \\omega_b^T I_b \\omega_b,\\qquad V = -\\sum_b m_b\\, g\\cdot r_b
+        """
+        s, m = self.s, Y.shape[1]
+        nb, ne = s.n_dyn, s.n_ext
+        cols = np.ascontiguousarray(Y.T)
+        Q, U = cols[:, :s.n_q], cols[:, s.n_q:s.n_q + s.n_u]
+        QJ = (Q[:, 7:] if s.floating else Q).T
+        u_ext = np.concatenate((U, UP.T), axis=1) if s.n_p else U
+        J = self.eom(m, QJ, QP, u_ext.T)[:, : 6 * nb * ne].reshape(m, 6 * nb, ne)
+        vw = np.einsum("mkj,mj->mk", J, u_ext)  # [v_b; omega_b] (root axes, body axes)
+        # kinetic energy of rigid bodies (every I_b diagonal): T = 1/2 sum m v.v + w.I w
+        T = 0.5 * (vw * vw) @ s._d
+        B = self.bodies(m, QJ, QP)
+        nb_all, o = s.n_bodies, self.bodies.blocks["r"]
+        r = B[:, o: o + 3 * nb_all].reshape(m, nb_all, 3)[:, s._dyn]
+        P = self.points(m, QJ, QP)
+        o = self.points.blocks["r"]
+        p = P[:, o: o + 3 * s.n_points].reshape(m, s.n_points, 3)
+        if s.floating:
+            R = rotation_matrices(Q[:, 3:7].T)
+            r = Q[:, None, :3] + np.einsum("mbj,mij->mbi", r, R)
+            p = Q[:, None, :3] + np.einsum("mpj,mij->mpi", p, R)
+        # gravitational potential: V = -sum m g.r
+        V = -(r @ s.gravity) @ s.m
+        return T, V, p
 
     def _points_world(self, P, Q, R, u_ext):
         """World kinematics of the points of every column (position, rotation, velocity, angular velocity) and

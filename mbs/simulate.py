@@ -546,26 +546,43 @@ def _outputs(problem: _Problem, t, y):
         names += ["roll", "pitch", "yaw", "tilt"]
     names += ["kinetic_energy", "potential_energy"]
     names += [f"{p}_{c}" for p in s.point_names for c in "xyz"]
-    rows, user = [], {}
     loads = _output_loads(problem, t, y)
-    for k in range(t.size):
-        yk = y[:, k]
-        q, u = yk[: s.n_q], yk[s.n_q: s.n_q + s.n_u]
-        qp, up, _ = problem.motion(t[k])
-        row = []
-        if s.floating:
-            R = rotation_matrix(q[3:7])
+    columns = _mechanical_outputs(problem, t, y)
+    arr = np.column_stack(columns).reshape(t.size, len(names))
+    out = {n: arr[:, i].copy() for i, n in enumerate(names)}
+    user = {}
+    for k in range(t.size if loads is not None else 0):
+        L = loads[k]
+        for key, val in ((L.outputs or {}) if L is not None else {}).items():
+            user.setdefault(key, np.full(t.size, np.nan))[k] = val
+    out.update(user)
+    return out
+
+
+def _mechanical_outputs(problem: _Problem, t, y) -> list:
+    """The columns (n_t,) or (n_t, k) of the outputs of the mechanics at the samples: roll, pitch, yaw, tilt
+    (floating base), the kinetic and potential energy, the world positions of the points; with the column batch
+    (:meth:`mbs.batch.ColumnBatch.energies_and_points`) in one evaluation of the generated code, else sample by
+    sample."""
+    s, cols = problem.s, []
+    if s.floating:
+        angles = []
+        for k in range(t.size):
+            R = rotation_matrix(y[3:7, k])
             # tilt: angle between the base z axis and the world vertical
-            row += list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))]
-        row += list(s.energy(q, u, qp, up))
+            angles.append(list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))])
+        cols.append(np.array(angles).reshape(t.size, 4))
+    motions = [problem.motion(tk) for tk in t]
+    if problem._batch is not None:
+        QP, UP = (np.array([mo[i] for mo in motions]).reshape(t.size, s.n_p).T for i in (0, 1))
+        T, V, p = problem._batch.energies_and_points(y, QP, UP)
+        return cols + [T, V, p.reshape(t.size, -1)]
+    rows = []
+    for k in range(t.size):
+        q, u = y[: s.n_q, k], y[s.n_q: s.n_q + s.n_u, k]
+        qp, up, _ = motions[k]
+        row = list(s.energy(q, u, qp, up))
         if s.n_points:
             row += s.point_state(q, u, qp, up).position.ravel().tolist()
         rows.append(row)
-        if loads is not None:
-            L = loads[k]
-            for key, val in ((L.outputs or {}) if L is not None else {}).items():
-                user.setdefault(key, np.full(t.size, np.nan))[k] = val
-    arr = np.array(rows).reshape(t.size, len(names))
-    out = {n: arr[:, i].copy() for i, n in enumerate(names)}
-    out.update(user)
-    return out
+    return cols + [np.array(rows).reshape(t.size, -1)]

@@ -108,3 +108,25 @@ def test_models_the_batch_does_not_take():
     pendulum = ex.pendulum_system()   # no points of interest
     assert ColumnBatch.of(pendulum) is None
     assert rhs_function(ex.pendulum_system(), loads=lambda t, s: Loads())._batch is None   # loads not batched
+
+
+def test_output_samples_in_one_batch_equal_the_sample_by_sample_ones(box, double):
+    from mbs.simulate import _outputs
+
+    for system, loads, y0 in ((box, SpringAtPoint(), np.r_[0.1, 0.0, 0.2, 0.8, 0.6, 0.0, 0.0, 0.3, 0.0, 0.0, 1.0,
+                                                            -2.0, 0.5, 0.1]),
+                              (double, SpringAtPoint(joint="elbow"), np.r_[0.4, -0.7, 1.2, -0.5, 0.2])):
+        n_q = system.n_q
+        r = mbs.simulate(system, (0.0, 0.3), y0[:n_q], y0[n_q:n_q + system.n_u], loads=loads, z0=y0[-1:],
+                         extra_names=("lag",), method="BDF", rtol=1e-6, atol=1e-8, t_eval=np.linspace(0.0, 0.3, 7))
+        fun = rhs_function(system, loads=loads, extra_names=("lag",))
+        assert fun._batch is not None
+        batched = _outputs(fun, r.t, r.y)
+        fun._batch = None
+        single = _outputs(fun, r.t, r.y)
+        assert sorted(batched) == sorted(single) and "kinetic_energy" in batched and "z" in batched
+        for key, value in single.items():
+            assert np.allclose(batched[key], value, rtol=1e-12, atol=1e-12), key
+        T, V = system.energy(r.y[:n_q, 3], r.y[n_q:n_q + system.n_u, 3])
+        assert np.isclose(batched["kinetic_energy"][3], T, rtol=1e-12) and np.isclose(
+            batched["potential_energy"][3], V, rtol=1e-12)
