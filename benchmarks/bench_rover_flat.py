@@ -13,8 +13,8 @@ the same process:
 * the same scenario with the steady-state soil (no soil states);
 * the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
   state: the solver path before the speed-ups, same results to the solver's tolerance);
-* as a comparison, the rheological run with the BDF step limit of ``PREVIOUS_MAX_STEP`` (0.02 s, the scenario's
-  before it became 0.1 s: the same distance, slip and sinkage to 4-5 digits).
+* as a comparison, the rheological run with the BDF step limit of ``PREVIOUS_MAX_STEP`` (0.1 s, the scenario's
+  before it became 0.5 s in issue 13: the same distance, slip and sinkage to 3-4 digits; 0.02 s before that).
 
 ``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
 Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples),
@@ -39,9 +39,10 @@ from pathlib import Path
 
 import baseline_packages
 import rovers
+import rovers.scenario
 
-#: the scenario's BDF step limit before it became 0.1 s, run as a comparison (same summary figures to 3-4 digits)
-PREVIOUS_MAX_STEP = 0.02  # s
+#: the scenario's BDF step limit before it became 0.5 s, run as a comparison (same summary figures to 3-4 digits)
+PREVIOUS_MAX_STEP = 0.1  # s
 
 
 #: main before the speed-ups of issue 13 (8f4ed87: the grousered MER, terra's issue-16 contact)
@@ -188,7 +189,7 @@ def main(argv=None):
           f"at every chunk start, contacts state by state; n_rhs {raw_ref.n_rhs} vs {raw.n_rhs}; distance "
           f"{res_ref.series['x'][-1]:.4f} vs {res.series['x'][-1]:.4f} m)")
     print(f"ratio CPU(max_step {PREVIOUS_MAX_STEP:g} s) / CPU(rheological) = {cpu_ms / cpu:.2f} (the scenario's "
-          f"max_step is 0.1 s; distance {res_ms.series['x'][-1]:.4f} vs {res.series['x'][-1]:.4f} m, mean slip "
+          f"max_step is {rovers.scenario.Integration().max_step:g} s; distance {res_ms.series['x'][-1]:.4f} vs {res.series['x'][-1]:.4f} m, mean slip "
           f"{res_ms.series['slip'][-5:].mean():.4f} vs {res.series['slip'][-5:].mean():.4f})")
     total, parts = where_time_goes(args.profile_duration, args.rover)
     print(f"\nprofile of a {args.profile_duration:g} s rheological run: {total:.1f} s of tottime")
