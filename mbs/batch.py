@@ -34,6 +34,7 @@ tau      ``tau``         joint torques (m, n_joints)                       N m, 
 """
 from __future__ import annotations
 
+import functools
 import weakref
 from dataclasses import dataclass
 
@@ -58,11 +59,32 @@ def _distinct_rows(rows: np.ndarray):
     return first, inverse.ravel()
 
 
+@functools.lru_cache(maxsize=64)
+def _compiled(source):
+    """A generated source compiled over numpy arrays, once per source (a System made again for another gravity,
+    as the tilt table's every chunk, shares its code)."""
+    return compile_source(source, NUMPY_NAMESPACE)
+
+
+@functools.lru_cache(maxsize=64)
+def _evaluates_over_arrays(layout) -> bool:
+    """Whether the generated function of ``layout`` gives over two columns of arrays what it gives on floats (a
+    function numpy does not have, such as ``min``, fails)."""
+    args = [[0.1 + 0.01 * i for i in range(len(symbols))] for _, symbols in layout.source.arg_groups]
+    try:
+        scalar = np.asarray(compile_source(layout.source)(*args), dtype=float)
+        generated = _Generated(layout)
+        pair = generated(2, *(np.tile(np.asarray(a, dtype=float)[:, None], 2) for a in args))
+    except (TypeError, NameError, ValueError):
+        return False
+    return bool(np.allclose(pair[:, generated.var], scalar, rtol=1e-12, atol=1e-12))
+
+
 class _Generated:
     """One generated function over arrays: fills an (m, size) buffer, its constant entries once per call."""
 
     def __init__(self, layout):
-        self.fn = compile_source(layout.source, NUMPY_NAMESPACE)
+        self.fn = _compiled(layout.source)
         self.size, self.n_var = layout.size, len(layout.var_index)
         self.var = np.asarray(layout.var_index, dtype=np.intp)
         self.const = np.asarray(layout.const_index, dtype=np.intp)
@@ -150,9 +172,9 @@ class ColumnBatch:
 
     @classmethod
     def of(cls, system) -> "ColumnBatch | None":
-        """The batch of ``system`` (made once per system), or None: a body inertia that is not diagonal, no points
-        of interest, or generated code that does not evaluate over arrays (a function numpy does not have: checked
-        on two columns against the generated code on floats)."""
+        """The batch of ``system`` (made once per system; the generated code compiled once per source), or None: a
+        body inertia that is not diagonal, no points of interest, or generated code that does not evaluate over
+        arrays (a function numpy does not have: checked on two columns against the generated code on floats)."""
         if system not in _BATCHES:
             _BATCHES[system] = cls._make(system)
         return _BATCHES[system]
@@ -161,19 +183,9 @@ class ColumnBatch:
     def _make(cls, system) -> "ColumnBatch | None":
         if not system._diagonal or not system.n_points:
             return None
-        try:
-            batch = cls(system)
-            args = ([0.1] * system.n_qj, [0.0] * system.n_p, [0.2] * system.n_ext)
-            for name, generated in (("eom", batch.eom), ("points", batch.points)):
-                n_args = len(system.code.functions[name].source.arg_groups)
-                scalar = system._ws.fn[name](*args[:n_args])
-                pair = generated(2, *(np.tile(np.asarray(a, dtype=float)[:, None], 2) if k != 1 else a
-                                      for k, a in enumerate(args[:n_args])))
-                if not np.allclose(pair[:, generated.var], np.asarray(scalar), rtol=1e-12, atol=1e-12):
-                    return None
-        except (KeyError, TypeError, NameError, ValueError):
+        if not all(_evaluates_over_arrays(system.code.functions[name]) for name in ("eom", "points", "bodies")):
             return None
-        return batch
+        return cls(system)
 
     def kinematics(self, t: float, Y: np.ndarray, motion) -> "Columns":
         """The kinematics of the columns of Y (n, m) at time t, ``motion`` the prescribed (q_p, u_p, a_p) at t."""

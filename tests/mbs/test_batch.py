@@ -130,3 +130,16 @@ def test_output_samples_in_one_batch_equal_the_sample_by_sample_ones(box, double
         T, V = system.energy(r.y[:n_q, 3], r.y[n_q:n_q + system.n_u, 3])
         assert np.isclose(batched["kinetic_energy"][3], T, rtol=1e-12) and np.isclose(
             batched["potential_energy"][3], V, rtol=1e-12)
+
+
+def test_generated_code_that_does_not_evaluate_over_arrays_is_detected():
+    from mbs.batch import _evaluates_over_arrays
+    from mbs.code import FunctionLayout, GeneratedSource
+
+    def layout(body):
+        source = GeneratedSource("f", f"def f(q):\n    a, b, = q\n    return ({body},)\n", (("q", ("a", "b")),), 1,
+                                 None, None)
+        return FunctionLayout(source, 1, (0,), (), (), ())
+
+    assert _evaluates_over_arrays(layout("sin(a) * b + sqrt(b)"))
+    assert not _evaluates_over_arrays(layout("min(a, b)"))     # Python's min on arrays: numpy has no such name
