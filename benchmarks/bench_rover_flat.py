@@ -14,7 +14,7 @@ the same process:
 * the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
   state: the solver path before the speed-ups, same results to the solver's tolerance);
 * as a comparison, the rheological run with the BDF step limit of ``PREVIOUS_MAX_STEP`` (0.1 s, the scenario's
-  before it became 0.5 s in issue 13: the same distance, slip and sinkage to 3-4 digits; 0.02 s before that).
+  before it became 0.25 s in issue 13: the same distance, slip and sinkage to 3-4 digits; 0.02 s before that).
 
 ``nfev`` counts the evaluations of the solver's steps, ``n_rhs`` every evaluation (steps, the finite-difference
 Jacobian columns, which go through the contact model in one batched call per Jacobian, and the output samples),
@@ -41,7 +41,7 @@ import baseline_packages
 import rovers
 import rovers.scenario
 
-#: the scenario's BDF step limit before it became 0.5 s, run as a comparison (same summary figures to 3-4 digits)
+#: the scenario's BDF step limit before it became 0.25 s, run as a comparison (same summary figures to 3-4 digits)
 PREVIOUS_MAX_STEP = 0.1  # s
 
 

@@ -258,13 +258,15 @@ class ColumnBatch:
         P_C = P[:, o["C"]: o["C"] + 9 * npnt].reshape(m, npnt, 3, 3)
         P_J = P[:, o["J"]: o["J"] + 3 * npnt * ne].reshape(m, 3 * npnt, ne)
         P_Jw = P[:, o["Jw"]: o["Jw"] + 3 * npnt * ne].reshape(m, 3 * npnt, ne)
-        # v_P = J_P u, omega_P = C (J_omega,P u) in root axes, as System._points_world
-        v_R = np.einsum("mkj,mj->mk", P_J, u_ext).reshape(m, npnt, 3)
-        w_R = np.einsum("mpij,mpj->mpi", P_C, np.einsum("mkj,mj->mk", P_Jw, u_ext).reshape(m, npnt, 3))
+        # v_P = J_P u, omega_P = C (J_omega,P u) in root axes, with the operations of System._points_world (the
+        # contact, which cancels large terms at rest, sees the numbers of the column-by-column path)
+        v_R = np.matmul(P_J, u_ext[:, :, None]).reshape(m, npnt, 3)
+        w_R = np.einsum("mpij,mpj->mpi", P_C, np.matmul(P_Jw, u_ext[:, :, None]).reshape(m, npnt, 3))
         if R is None:
             return (P_r, P_C, v_R, w_R), P_J, P_Jw, P_C
-        world = (Q[:, None, :3] + np.einsum("mpj,mij->mpi", P_r, R), np.matmul(R[:, None], P_C),
-                 np.einsum("mpj,mij->mpi", v_R, R), np.einsum("mpj,mij->mpi", w_R, R))
+        R_T = np.swapaxes(R, 1, 2)
+        world = (Q[:, None, :3] + np.matmul(P_r, R_T), np.matmul(R[:, None], P_C), np.matmul(v_R, R_T),
+                 np.matmul(w_R, R_T))
         return world, P_J, P_Jw, P_C
 
     def _mass_and_forcing(self, E, Q, R, u_ext, ap):

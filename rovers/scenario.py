@@ -180,10 +180,11 @@ class Ramp:
 class Integration:
     """How :func:`rovers.simulation.run` integrates.
 
-    ``method``, ``rtol``, ``atol``, ``max_step``: the solver of :func:`mbs.simulate` (``max_step`` 0.5 s, half a
-    chunk: steady driving is not held at 10 steps a second as with the 0.1 s before; MER flat, slope, obstacle
-    and driveaway give the same summary figures to 3-4 digits with 3-20 % fewer evaluations); ``chunk`` [s] the
-    length of the integration chunks (between them the ruts are committed and the stop rules checked), ``dt_out`` [s] the
+    ``method``, ``rtol``, ``atol``, ``max_step``: the solver of :func:`mbs.simulate` (``max_step`` 0.25 s, a quarter
+    of a chunk: steady driving is not held at 10 steps a second as with the 0.1 s before; MER flat gives the same
+    summary figures to 3-4 digits with 12 % fewer evaluations; 0.5 s saved a few more, but one path of the 3 s
+    run of tests/perf_correctness then strayed 1.07 % from the rtol 1e-6 wheel loads, beyond that test's 1 %);
+    ``chunk`` [s] the length of the integration chunks (between them the ruts are committed and the stop rules checked), ``dt_out`` [s] the
     output sampling; ``fallback`` integrators (method, rtol, atol) to retry a chunk with when ``method`` fails in
     it; ``landing`` [s]: the first seconds (a touch-down from zero sinkage) are integrated with ``fallback``
     first; ``carry_jacobian``: each chunk's stiff solver starts from the last Jacobian of the chunk before
@@ -203,7 +204,7 @@ class Integration:
     method: str = "BDF"
     rtol: float = 1e-3
     atol: float = 1e-5
-    max_step: float = 0.5
+    max_step: float = 0.25
     chunk: float = 1.0
     dt_out: float = 0.05
     fallback: tuple = (("LSODA", 1e-4, 1e-6),)
