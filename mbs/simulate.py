@@ -36,6 +36,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from .batch import ColumnBatch
 from .coupling import BatchedLoads
 from .jacobian import JacobianCache
 from .quaternion import to_euler, rotation_matrix
@@ -171,6 +172,10 @@ class SimulationResult:
     n_rhs : int
         Every right-hand-side evaluation: the solver's ``nfev`` plus the finite-difference Jacobian columns of the
         stiff solvers and the evaluations for ``outputs`` (the measure of the cost of a run).
+    step_size : float or None
+        The step size [s] the solver had settled on before the end of ``t_span`` cut its last step short (the
+        step it would take next, BDF's and Radau's ``h_abs``, else the last step), a ``first_step`` for a run
+        continued from here; None when no step was taken.
 
     Examples
     --------
@@ -196,6 +201,7 @@ class SimulationResult:
     t_events: dict = field(default_factory=dict)
     outputs: dict = field(default_factory=dict)
     n_rhs: int = 0
+    step_size: float | None = None
 
     @property
     def success(self) -> bool:
@@ -255,11 +261,14 @@ class _Problem:
         self.bad_in_step = 0  # non-finite evaluations since the last accepted step
         self.max_steps = 200_000
         self.n_eval = 0  # every evaluation (solver steps, Jacobian columns, outputs)
+        self.settled_step = None  # the solver's step size before the end of t_span cut it (mbs.stepping) [s]
         if n_extra and loads is None:
             raise ValueError("extra states need a loads function returning Loads.extra_rate")
         # fixed base, no loads, no prescribed joints, no extra states, q = q_joint: u is dq/dt as it stands
         self._lean = (loads is None and not system.floating and not system.n_p and not n_extra
                       and system.n_q == system.n_u)
+        # a Jacobian's columns all at once with numpy (mbs.batch), with batched loads; None: column by column
+        self._batch = ColumnBatch.of(system) if self.many is not None and not self._lean else None
 
     def motion(self, t):
         if not self.prescribed:
@@ -359,7 +368,17 @@ class _Problem:
         """dy/dt for every column of Y (n, m): the finite-difference columns of a Jacobian.
 
         With batched loads (:class:`mbs.coupling.BatchedLoads`) the loads of all m columns come from one call
-        of ``loads.many`` (the mechanics stays per column); else column by column."""
+        of ``loads.many``, and the mechanics of all m with numpy over the columns (:class:`mbs.batch.ColumnBatch`;
+        a batch it cannot take, or a model it does not apply to, goes column by column, the mechanics per
+        column); else column by column."""
+        if self._batch is not None:
+            c = self._batch.kinematics(t, Y, self.motion(t))
+            qp, up = self.motion(t)[:2]
+            states = [State(t, c.Q[k], c.U[k], c.Z[k], points, qp, up) for k, points in enumerate(c.points)]
+            dy = self._batch.derivatives(c, self.many(states), self.n_extra)
+            if dy is not None:
+                self.n_eval += Y.shape[1]
+                return dy
         out = np.empty(Y.shape)
         many = self.many
         if many is None or self._lean or not self.s.n_points:
@@ -494,6 +513,7 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         t=t_arr, y=y_arr, state_names=system.state_names + extra_names, status=status, message=message,
         nfev=int(solver.nfev), njev=int(getattr(solver, "njev", 0)), nlu=int(getattr(solver, "nlu", 0)),
         t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out, n_rhs=problem.n_eval,
+        step_size=problem.settled_step,
     )
 
 
@@ -526,26 +546,43 @@ def _outputs(problem: _Problem, t, y):
         names += ["roll", "pitch", "yaw", "tilt"]
     names += ["kinetic_energy", "potential_energy"]
     names += [f"{p}_{c}" for p in s.point_names for c in "xyz"]
-    rows, user = [], {}
     loads = _output_loads(problem, t, y)
-    for k in range(t.size):
-        yk = y[:, k]
-        q, u = yk[: s.n_q], yk[s.n_q: s.n_q + s.n_u]
-        qp, up, _ = problem.motion(t[k])
-        row = []
-        if s.floating:
-            R = rotation_matrix(q[3:7])
+    columns = _mechanical_outputs(problem, t, y)
+    arr = np.column_stack(columns).reshape(t.size, len(names))
+    out = {n: arr[:, i].copy() for i, n in enumerate(names)}
+    user = {}
+    for k in range(t.size if loads is not None else 0):
+        L = loads[k]
+        for key, val in ((L.outputs or {}) if L is not None else {}).items():
+            user.setdefault(key, np.full(t.size, np.nan))[k] = val
+    out.update(user)
+    return out
+
+
+def _mechanical_outputs(problem: _Problem, t, y) -> list:
+    """The columns (n_t,) or (n_t, k) of the outputs of the mechanics at the samples: roll, pitch, yaw, tilt
+    (floating base), the kinetic and potential energy, the world positions of the points; with the column batch
+    (:meth:`mbs.batch.ColumnBatch.energies_and_points`) in one evaluation of the generated code, else sample by
+    sample."""
+    s, cols = problem.s, []
+    if s.floating:
+        angles = []
+        for k in range(t.size):
+            R = rotation_matrix(y[3:7, k])
             # tilt: angle between the base z axis and the world vertical
-            row += list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))]
-        row += list(s.energy(q, u, qp, up))
+            angles.append(list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))])
+        cols.append(np.array(angles).reshape(t.size, 4))
+    motions = [problem.motion(tk) for tk in t]
+    if problem._batch is not None:
+        QP, UP = (np.array([mo[i] for mo in motions]).reshape(t.size, s.n_p).T for i in (0, 1))
+        T, V, p = problem._batch.energies_and_points(y, QP, UP)
+        return cols + [T, V, p.reshape(t.size, -1)]
+    rows = []
+    for k in range(t.size):
+        q, u = y[: s.n_q, k], y[s.n_q: s.n_q + s.n_u, k]
+        qp, up, _ = motions[k]
+        row = list(s.energy(q, u, qp, up))
         if s.n_points:
             row += s.point_state(q, u, qp, up).position.ravel().tolist()
         rows.append(row)
-        if loads is not None:
-            L = loads[k]
-            for key, val in ((L.outputs or {}) if L is not None else {}).items():
-                user.setdefault(key, np.full(t.size, np.nan))[k] = val
-    arr = np.array(rows).reshape(t.size, len(names))
-    out = {n: arr[:, i].copy() for i, n in enumerate(names)}
-    out.update(user)
-    return out
+    return cols + [np.array(rows).reshape(t.size, -1)]

@@ -180,13 +180,18 @@ class Ramp:
 class Integration:
     """How :func:`rovers.simulation.run` integrates.
 
-    ``method``, ``rtol``, ``atol``, ``max_step``: the solver of :func:`mbs.simulate`; ``chunk`` [s] the length of
-    the integration chunks (between them the ruts are committed and the stop rules checked), ``dt_out`` [s] the
+    ``method``, ``rtol``, ``atol``, ``max_step``: the solver of :func:`mbs.simulate` (``max_step`` 0.25 s, a quarter
+    of a chunk: steady driving is not held at 10 steps a second as with the 0.1 s before; MER flat gives the same
+    summary figures to 3-4 digits with 12 % fewer evaluations; 0.5 s saved a few more, but one path of the 3 s
+    run of tests/perf_correctness then strayed 1.07 % from the rtol 1e-6 wheel loads, beyond that test's 1 %);
+    ``chunk`` [s] the length of the integration chunks (between them the ruts are committed and the stop rules checked), ``dt_out`` [s] the
     output sampling; ``fallback`` integrators (method, rtol, atol) to retry a chunk with when ``method`` fails in
     it; ``landing`` [s]: the first seconds (a touch-down from zero sinkage) are integrated with ``fallback``
     first; ``carry_jacobian``: each chunk's stiff solver starts from the last Jacobian of the chunk before
-    (:class:`mbs.simulate.JacobianCache`); ``batched_loads``: contacts of a Jacobian's columns and of the output
-    samples in one call (:meth:`rovers.coupling.RoverCoupling.many`). The last two False: the reference path.
+    (:class:`mbs.simulate.JacobianCache`); ``carry_step``: and from the step size the chunk before had settled on
+    (instead of a fresh start with scipy's initial step, two short order-1 steps of about 0.01 s in each chunk);
+    ``batched_loads``: contacts of a Jacobian's columns and of the output samples in one call
+    (:meth:`rovers.coupling.RoverCoupling.many`). The three False: the reference path.
     ``min_mean_step`` [s]: a chunk whose accepted steps average less than this has stalled; it fails (the next
     integrator of ``fallback`` retries it; after the last the run stops ``failed``) instead of grinding on.
 
@@ -199,12 +204,13 @@ class Integration:
     method: str = "BDF"
     rtol: float = 1e-3
     atol: float = 1e-5
-    max_step: float = 0.1
+    max_step: float = 0.25
     chunk: float = 1.0
     dt_out: float = 0.05
     fallback: tuple = (("LSODA", 1e-4, 1e-6),)
     landing: float = 0.0
     carry_jacobian: bool = True
+    carry_step: bool = True
     batched_loads: bool = True
     min_mean_step: float = 5e-5
 
