@@ -56,6 +56,7 @@ from mbs.quaternion import rotation_matrix, to_euler
 from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover, climb
 
 __all__ = ["SoilChoice", "dumont_dunes_soil", "RoverLevelPrediction", "predict_rover_slip", "chassis_pitch",
+           "LinearPitch",
            "DUMONT_STANDIN"]
 
 #: the library soil standing in for Dumont Dunes sand (module docstring)
@@ -186,6 +187,48 @@ def chassis_pitch(rover, wheel_depths) -> np.ndarray:
     return out
 
 
+@dataclass(frozen=True)
+class LinearPitch:
+    r"""The chassis pitch to first order in the wheel depths: a fit's fast stand-in for :func:`chassis_pitch`.
+
+    Equal depths leave the chassis parallel to the slope (delta = 0 exactly), so the first-order Taylor expansion
+    of the pose kinematics about any equal-depth pose is
+
+    .. math:: \delta(d) \approx \sum_k G_k \left(d_k - \bar d\right), \qquad
+              G_k = \partial \delta / \partial d_k
+
+    with G from central differences of :func:`chassis_pitch` (it does not depend on the common depth: the
+    suspension's geometry is rigid). The error is second order in the depth differences over the wheelbase:
+    Scarecrow 1.1e-3 deg, MER 4.2e-3 deg for depth differences up to 20 mm (pitches up to 0.45 and 0.87 deg);
+    the exact solve costs 12 ms per pose.
+
+    Examples
+    --------
+    >>> from rovers.rover_models import load_rover
+    >>> mer = load_rover("mer", (0.0, 0.0, -3.71))
+    >>> d = [[0.02] * 6, [0.019, 0.019, 0.024, 0.024, 0.026, 0.026], [np.nan] * 6]
+    >>> lin, exact = LinearPitch.of(mer)(d), chassis_pitch(mer, d)
+    >>> bool(abs(lin[0]) < 1e-15), bool(abs(lin[1] - exact[1]) < 1e-5), bool(np.isnan(lin[2]))
+    (True, True, True)
+    """
+
+    gradient: np.ndarray
+
+    @classmethod
+    def of(cls, rover, depth: float = 0.03, step: float = 1e-4) -> "LinearPitch":
+        """G of ``rover`` by central differences of :func:`chassis_pitch` about the depth ``depth`` [m]."""
+        eye = step * np.eye(6)
+        # G_k = (delta(d + h e_k) - delta(d - h e_k)) / (2 h)
+        up, down = chassis_pitch(rover, depth + eye), chassis_pitch(rover, depth - eye)
+        return cls((up - down) / (2.0 * step))
+
+    def __call__(self, wheel_depths) -> np.ndarray:
+        """delta [rad] of each row of ``wheel_depths`` (k, 6) [m]; NaN rows give NaN."""
+        d = np.atleast_2d(np.asarray(wheel_depths, dtype=float))
+        # delta = sum_k G_k (d_k - mean d)
+        return (d - d.mean(axis=1, keepdims=True)) @ self.gradient
+
+
 def _check_speed(speed):
     if not (isinstance(speed, (int, float)) and math.isfinite(speed) and 0.0 < speed <= 5.0):
         raise ValueError(f"speed must lie in (0, 5] m/s, got {speed!r}")
@@ -194,7 +237,8 @@ def _check_speed(speed):
 
 def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, options: QuasiStaticOptions, *,
                        slope_is_pitch: bool = False, model: QuasiStaticRover | None = None,
-                       with_limit: bool = True, pitch_steps: int | None = None) -> RoverLevelPrediction:
+                       with_limit: bool = True, pitch_steps: int | None = None,
+                       pitch_of=None) -> RoverLevelPrediction:
     """Predicted travel slip and sinkage of ``rover`` at each of ``slopes`` [rad] on ``soil`` (module docstring).
 
     Parameters
@@ -220,6 +264,9 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
         tolerance; the result is then a smooth function of the soil (forward-difference Jacobians of a fit stay
         clean) and cheaper. One step leaves an error of about delta' delta in the slope (Scarecrow: below
         1e-3 deg, delta' ~ 0.003 and delta ~ 0.1 deg).
+    pitch_of : callable, optional
+        delta of wheel depths (k, 6) [m]: default :func:`chassis_pitch` (exact); a fit passes
+        :class:`LinearPitch` (first order, 1e4 times cheaper).
 
     Examples
     --------
@@ -246,8 +293,9 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
         raise ValueError(f"model was reduced for rover {model.name!r} with other options than those given")
     wanted = np.atleast_1d(np.asarray(slopes, dtype=float))
     alpha = wanted
+    pitch = pitch_of if pitch_of is not None else (lambda depths: chassis_pitch(rover, depths))
     r = climb(model, soil, gravity, alpha, with_limit=with_limit)
-    delta = chassis_pitch(rover, r.sinkage)
+    delta = pitch(r.sinkage)
     steps = (pitch_steps or _PITCH_ITER) if slope_is_pitch else 0
     for _ in range(steps):
         # the pitch asked for: alpha = vartheta - delta(alpha); a slope that does not climb keeps alpha = vartheta
@@ -256,7 +304,7 @@ def predict_rover_slip(rover, soil, gravity: float, speed: float, slopes, option
             break
         alpha = new
         r = climb(model, soil, gravity, alpha, with_limit=with_limit)
-        delta = chassis_pitch(rover, r.sinkage)
+        delta = pitch(r.sinkage)
     else:
         if slope_is_pitch and pitch_steps is None:
             raise RuntimeError(f"terrain slope for the pitches asked did not settle in {_PITCH_ITER} iterations")
