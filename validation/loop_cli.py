@@ -21,7 +21,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--soil", metavar="NAME", default=None,
                         help="start soil from the soil library (default: the file's 'soil' key, else dry_sand)")
     parser.add_argument("--folds", metavar="K", type=int, default=None,
-                        help="K of K-fold cross-validation (default 5; single-wheel data only)")
+                        help="K of K-fold cross-validation (default 5; rover-level data: K-fold over the slopes)")
+    parser.add_argument("--held-out", metavar="SCHEME", default=None, choices=("kfold", "upper_half"),
+                        help="rover-level data only: kfold (default; K-fold over the interior slopes) or "
+                             "upper_half (the lower half fitted, the upper half predicted)")
     parser.add_argument("--plates", metavar="FILE", default=None,
                         help="plate pressure-sinkage CSV to fit k_c, k_phi, n first ('pavlov' = the embedded "
                              "Pavlov plates); then only c, phi, K are fitted to the wheel")
@@ -58,6 +61,9 @@ def run(args: argparse.Namespace) -> int:
         from validation.rover_loop_cli import run_rover_level
 
         return run_rover_level(args, stderr_progress)
+    if args.held_out is not None:
+        raise ValueError(f"--held-out {args.held_out} applies to rover-level data only; {args.data} is single-wheel "
+                         "data (its held-out scheme is K-fold over the points: --folds)")
     if args.folds is None:
         args.folds = 5
     if args.folds < 2:

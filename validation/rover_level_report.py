@@ -191,9 +191,8 @@ def rover_level_section(ctx: dict):
 def _loop(ctx, say):
     """The rover loop on the Scarecrow file, and (with ``ctx["dynamic"]``) its dynamic check."""
     from validation.rover_level_loop import REPORT_BUDGET, dynamic_check, scarecrow_loop
-    from validation.rover_loop import SLIP_SCALE
     from validation.rover_loop_report import (candidates_rows, candidates_table, interval95, loop_curves,
-                                              loop_figure)
+                                              loop_figure, rms_all)
 
     say("validate: rover level, the rover loop on the Scarecrow file")
     r = scarecrow_loop(ctx.get("workers"), say)
@@ -202,8 +201,9 @@ def _loop(ctx, say):
                     for p in r.final.parameters if p.name not in ("phi", "K")} for e in r.effects_added}
     data = {"effects_added": list(r.effects_added), "accepted": accepted, "budget": dict(REPORT_BUDGET),
             "held_out_rms_slip": {"baseline": r.baseline_held_out.rms_slip, "final": r.final_held_out.rms_slip},
-            "rms_slip_all": {"baseline": SLIP_SCALE * math.sqrt(r.baseline_fit.cost / r.baseline_fit.n_residuals),
-                             "final": SLIP_SCALE * math.sqrt(f.cost / f.n_residuals)},
+            "held_out_scheme": r.setup.description,
+            "rms_slip_all": {"baseline": rms_all(r.baseline_fit, "slip", r.setup.scales),
+                             "final": rms_all(f, "slip", r.setup.scales)},
             "final_values": dict(f.values), "final_interval95": {p.name: interval95(f, p.name)
                                                                  for p in r.final.parameters},
             "baseline_n_agree": r.baseline_fit.convergence.n_agree,
@@ -213,11 +213,11 @@ def _loop(ctx, say):
             "runtime_s": r.runtime_s}
     added = ", ".join(r.effects_added) or "none"
     parts = [H.paragraph(
-        f"The loop at rover level on the same file (rovermob loop; lower half of the slopes fitted, upper half "
-        f"held out; baseline: smooth wheels on fresh {r.setup.soil_name}, phi and K fitted, phi = "
+        f"The loop at rover level on the same file (rovermob loop; held out: {r.setup.description}; "
+        f"baseline: smooth wheels on fresh {r.setup.soil_name}, phi and K fitted, phi = "
         f"{math.degrees(r.baseline_fit.values['phi']):.2f} deg, K = {1000 * r.baseline_fit.values['K']:.1f} mm, "
         f"{r.baseline_fit.convergence.n_agree} of {r.baseline_fit.convergence.n_starts} starts agree). Accepted: "
-        f"{added}. RMS slip error on the held-out upper half {r.baseline_held_out.rms_slip:.4f} -> "
+        f"{added}. RMS slip error on the held-out slopes {r.baseline_held_out.rms_slip:.4f} -> "
         f"{r.final_held_out.rms_slip:.4f}; fitted on all slopes {data['rms_slip_all']['baseline']:.4f} -> "
         f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s)."),
              loop_figure(r, loop_curves(r)), candidates_table(r)]

@@ -6,15 +6,26 @@ Baseline
     with load transfer, terra at every wheel, one common slip) with smooth wheels on fresh soil, the file's soil
     (or ``soil``) with phi and K fitted by :mod:`validation.multistart` (the declared soil and
     :data:`BASELINE_SOBOL` Sobol starts; ``n_agree`` reported). Residuals are slip errors in units of
-    :data:`SLIP_SCALE` (the rule's tests are ratios: the scale cancels).
+    :data:`SLIP_SCALE` (the rule's tests are ratios: the scale cancels). A file with the mean wheel sinkage at each
+    slope adds the channel ``sinkage`` (and k_phi to the fitted baseline, which sets the sinkage's level); its
+    scale is SLIP_SCALE times the ratio of the measured channels' standard deviations, so that each channel
+    weighs by its spread (the single-wheel loop's convention), and the likelihood ratio carries one residual
+    variance per channel (the scales cancel in it).
 
-Held-out scheme: fit the lower half, predict the upper half
-    The rows sorted by slope, the lower ``n // 2`` are fitted and the upper ones predicted. The slip curve is
-    monotone and steepens towards the climb limit: K-fold over slopes would only interpolate between
-    neighbours, while a model that holds must extrapolate up the slope, which is what a prediction for an
-    untested slope asks of it. The held-out score E is the mean squared normalised error of the upper half; the
-    per-slope losses feed the Wilcoxon test, so the upper half needs at least :func:`min_held_out` slopes
-    (a one-sided signed-rank test of n pairs cannot reach p < 2^-n).
+Held-out scheme: K-fold over the slopes, interleaved (default), or the upper half predicted from the lower
+    ``held_out="kfold"``: the rows sorted by slope, the lowest and the highest slope stay in every training set
+    and interior row k (1 <= k <= n - 2) is held out in fold (k - 1) mod K (``folds``, default :data:`FOLDS`):
+    every training set spans the whole slope range and every interior slope is predicted once, inside the range
+    its fit saw, by a model that did not see it (a test of the curve's shape; holding out the highest slope would
+    ask a fit to extrapolate towards the climb limit, where a small change of the parameters moves the slope at
+    which the rover embeds, slip 1, past a measured slope: one such cell outweighs every other). The curvature of the slip curve near the climb limit is where the candidate
+    effects differ from a change of phi and K: a scheme whose training sets never reach the high-slip end
+    cannot identify them (the upper-half scheme on synthetic data: 0 of 12 hidden effects named, because the
+    lower half, slips below 0.2, leaves n_1 or the rut's gain unidentified). ``held_out="upper_half"``: the
+    lower ``n // 2`` slopes fitted, the upper ones predicted, a test of extrapolation up the slope, kept as an
+    option. The held-out score E is the mean squared normalised error over the held-out slopes; their per-slope
+    losses feed the Wilcoxon test, so at least :func:`min_held_out` slopes must be held out (a one-sided
+    signed-rank test of n pairs cannot reach p < 2^-n).
 
 Candidates and acceptance
     Every effect of :data:`validation.rover_loop_model.EFFECTS` not yet in the model (grousers h_g, slip-sinkage
@@ -24,8 +35,8 @@ Candidates and acceptance
     and the current model refitted from the candidate's optimum with the effect at its null (a gain that nested
     model also reaches is the optimizer's). :func:`validation.acceptance.judge_full_fit` (Delta AIC < 0,
     likelihood-ratio p < alpha) screens it on these full-data fits; then the candidate and its reference are
-    fitted on the lower half (the reference again the better of the current model's lower-half fit and its refit
-    from the candidate's lower-half optimum) and :func:`validation.acceptance.judge` applies the whole rule
+    fitted on each training set (the reference, fold by fold, the better of the current model's fold fit and its
+    refit from the candidate's fold optimum) and :func:`validation.acceptance.judge` applies the whole rule
     (held-out gain >= min_gain, Wilcoxon p < alpha). Greedy: the accepted candidate with the largest held-out
     gain is added, the rest tried again, up to ``max_effects``.
 
@@ -37,7 +48,7 @@ symbol     Python name         meaning                                          
 vartheta   ``slope``           slope as the rover's pitch                       rad
 s          ``slip``            travel slip                                      1
 sigma_s    ``SLIP_SCALE``      slip unit of the normalised residuals            1
-S          ``fit.cost``        full-data (or lower-half) cost                   -
+S          ``fit.cost``        full-data (or training-set) cost                -
 E          ``score``           mean squared normalised held-out error           -
 Lambda     ``lr.statistic``    likelihood-ratio statistic                       -
 =========  ==================  ===============================================  ======
@@ -53,12 +64,12 @@ import numpy as np
 import terra
 from rovers.config import ROVERS
 from validation.acceptance import AcceptanceRule, delta_aic, describe, judge, judge_full_fit, likelihood_ratio
-from validation.fitting import Budget
+from validation.fitting import PENALTY, Budget, residual_vector
 from validation.multistart import FitJob, fit_many, starts_for
 from validation.parallel import make_executor
 from validation.rover_loop_model import EFFECTS, RoverSlipModel
 
-__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "HeldOut", "RoverTrial", "RoverStep",
+__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "FOLDS", "SCHEMES", "held_out_folds", "HeldOut", "RoverTrial", "RoverStep",
            "RoverLoopResult", "RoverLoopSetup", "min_held_out", "rover_loop_setup", "run_rover_loop"]
 
 #: slip unit of the normalised residuals
@@ -69,10 +80,16 @@ BASELINE_SOBOL = 4
 BUDGET = Budget(tolerance=1.0e-5, evaluations_per_parameter=15)
 #: relative cost drop by which a nested refit replaces the current fit as the reference (validation.trial's)
 IMPROVED = 1.0e-3
-#: the channel fitted
+#: the channel always fitted (``sinkage`` beside it when the file has it)
 CHANNEL = "slip"
 #: step of an effect's parameter off its null for the informed start (fraction of its box)
 START_STEP = 0.1
+#: folds of the default held-out scheme (K-fold over the slopes, interleaved)
+FOLDS = 5
+#: the held-out schemes (module docstring)
+SCHEMES = ("kfold", "upper_half")
+#: fewest slopes a training set must hold (two parameters fitted, the effect's third, one to spare)
+MIN_TRAIN = 4
 
 
 def min_held_out(alpha: float) -> int:
@@ -86,9 +103,25 @@ def min_held_out(alpha: float) -> int:
     return int(math.floor(math.log2(1.0 / alpha))) + 1
 
 
+def held_out_folds(n: int, scheme: str = "kfold", folds: int = FOLDS) -> tuple:
+    """The held-out rows of each fold of ``n`` rows sorted by slope (module docstring).
+
+    Examples
+    --------
+    >>> [f.tolist() for f in held_out_folds(9, "kfold", 3)]
+    [[1, 4, 7], [2, 5], [3, 6]]
+    >>> [f.tolist() for f in held_out_folds(7, "upper_half")]
+    [[3, 4, 5, 6]]
+    """
+    if scheme == "kfold":
+        # interior row k held out in fold (k - 1) mod K; rows 0 and n - 1 always fitted
+        return tuple(np.arange(1 + k, n - 1, folds) for k in range(folds))
+    return (np.arange(n // 2, n),)
+
+
 @dataclasses.dataclass(frozen=True)
 class RoverLoopSetup:
-    """What the loop runs on: the rows sorted by slope, the split, the rule, the budget.
+    """What the loop runs on: the rows sorted by slope, the held-out folds, the rule, the budget.
 
     Attributes
     ----------
@@ -97,9 +130,15 @@ class RoverLoopSetup:
     soil_name : str
     soil : terra.Soil
     columns : dict
-        ``slope`` [rad] and ``slip``, sorted by slope.
-    train, test : (k,) int arrays
-        Lower and upper half rows.
+        ``slope`` [rad], ``slip`` and, if the file has it, ``sinkage`` [m], sorted by slope.
+    channels : tuple of str
+        ``("slip",)`` or ``("slip", "sinkage")``.
+    scales : dict
+        Channel -> residual unit (:data:`SLIP_SCALE` for slip; module docstring for sinkage).
+    scheme : str
+        One of :data:`SCHEMES`.
+    folds : tuple of (k,) int arrays
+        The rows held out in each fold (:func:`held_out_folds`); each fold is fitted on the other rows.
     rule : validation.acceptance.AcceptanceRule
     max_effects : int
     candidates : tuple of str
@@ -113,8 +152,8 @@ class RoverLoopSetup:
     --------
     >>> from validation.rover_level_scarecrow import scarecrow_data
     >>> s = rover_loop_setup(scarecrow_data()[0])
-    >>> s.rows(s.test)["slip"].size, s.rule.alpha, s.candidates[0]
-    (9, 0.01, 'grousers')
+    >>> s.scheme, len(s.folds), s.held.size, s.train(0).size, s.rule.alpha, s.candidates[0]
+    ('kfold', 5, 16, 14, 0.01, 'grousers')
     """
 
     source: str
@@ -123,8 +162,10 @@ class RoverLoopSetup:
     soil_name: str
     soil: object
     columns: dict
-    train: np.ndarray
-    test: np.ndarray
+    channels: tuple
+    scales: dict
+    scheme: str
+    folds: tuple
     rule: AcceptanceRule
     max_effects: int
     candidates: tuple = tuple(EFFECTS)
@@ -135,10 +176,28 @@ class RoverLoopSetup:
         """The columns at rows ``idx``."""
         return {k: v[idx] for k, v in self.columns.items()}
 
+    @property
+    def held(self) -> np.ndarray:
+        """Every held-out row, in slope order."""
+        return np.sort(np.concatenate(self.folds))
+
+    def train(self, k: int) -> np.ndarray:
+        """The rows fold ``k`` is fitted on (all but its held-out ones)."""
+        return np.setdiff1d(np.arange(self.columns[CHANNEL].size), self.folds[k])
+
+    @property
+    def description(self) -> str:
+        """The held-out scheme in words."""
+        if self.scheme == "kfold":
+            return (f"{len(self.folds)}-fold over the slopes, interleaved (the lowest and highest slope always fitted, "
+                    f"interior slope k of the sorted list held out in fold (k - 1) mod {len(self.folds)}): every "
+                    "interior slope predicted once by a fit that did not see it")
+        return "the lower half of the slopes fitted, the upper half predicted (extrapolation up the slope)"
+
 
 def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1,
                      max_effects: int = 2, candidates=tuple(EFFECTS), baseline_sobol: int = BASELINE_SOBOL,
-                     candidate_sobol: int = 1) -> RoverLoopSetup:
+                     candidate_sobol: int = 1, held_out: str = "kfold", folds: int = FOLDS) -> RoverLoopSetup:
     """Check rover-level ``data`` (:class:`validation.rover_measured.RoverLevelData`) and the options, before any
     work; ValueError naming the quantity, its value and what is allowed.
 
@@ -146,8 +205,11 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
     --------
     >>> from validation.rover_level_scarecrow import scarecrow_data
     >>> s = rover_loop_setup(scarecrow_data()[0])
-    >>> s.rover, s.soil_name, len(s.train), len(s.test), round(float(np.degrees(s.columns["slope"][s.test[0]])), 6)
-    ('scarecrow', 'dry_sand', 9, 9, 13.0)
+    >>> s.rover, s.soil_name, [f.size for f in s.folds], round(float(np.degrees(s.columns["slope"][s.folds[1][0]])), 6)
+    ('scarecrow', 'dry_sand', [4, 3, 3, 3, 3], 6.0)
+    >>> u = rover_loop_setup(scarecrow_data()[0], held_out="upper_half")
+    >>> u.train(0).size, u.held.size, round(float(np.degrees(u.columns["slope"][u.held[0]])), 6)
+    (9, 9, 13.0)
     >>> rover_loop_setup(scarecrow_data()[1])
     Traceback (most recent call last):
     ...
@@ -159,6 +221,10 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
     for name, value in (("baseline_sobol", baseline_sobol), ("candidate_sobol", candidate_sobol)):
         if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= 64:
             raise ValueError(f"{name} = {value!r} must be a whole number in [0, 64]")
+    if held_out not in SCHEMES:
+        raise ValueError(f"held_out = {held_out!r} must be one of {', '.join(SCHEMES)}")
+    if isinstance(folds, bool) or not isinstance(folds, int) or not 2 <= folds <= 20:
+        raise ValueError(f"folds = {folds!r} must be a whole number in [2, 20]")
     unknown = [c for c in candidates if c not in EFFECTS]
     if unknown or len(set(candidates)) != len(candidates):
         raise ValueError(f"candidates {list(candidates)}: unknown or repeated; known: {', '.join(EFFECTS)}")
@@ -170,64 +236,109 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
                          "rover file (.toml)")
     name = soil or data.metadata.get("soil") or "dry_sand"
     the_soil = terra.soils.get(name)
+    _check_split(data, held_out, folds, alpha)
     order = np.argsort(data.columns["slope"], kind="stable")
-    n, need = data.n_points, min_held_out(alpha)
-    n_train = n // 2
-    if n - n_train < need or n_train < 4:
-        raise ValueError(f"{data.source}: {n} slopes are too few to split: the upper half must hold at least {need} "
-                         f"slopes (a Wilcoxon test of fewer cannot reach p < alpha = {alpha}) and the lower half "
-                         f"at least 4 (three parameters fitted); give at least {max(2 * need - 1, 8)} slopes")
-    cols = {"slope": np.asarray(data.columns["slope"], float)[order], "slip": np.asarray(data.columns["slip"],
-                                                                                         float)[order]}
-    if np.unique(cols["slope"]).size < n:
+    cols = {c: np.asarray(data.columns[c], float)[order] for c in ("slope", "slip", "sinkage") if c in data.columns}
+    if np.unique(cols["slope"]).size < data.n_points:
         raise ValueError(f"{data.source}: repeated slopes; the rover loop needs one slip per slope")
-    return RoverLoopSetup(data.source, data.rover, float(data.gravity), name, the_soil, cols, np.arange(n_train),
-                          np.arange(n_train, n), rule, max_effects, tuple(candidates), baseline_sobol, candidate_sobol)
+    channels, scales = _channels(data.source, cols)
+    return RoverLoopSetup(data.source, data.rover, float(data.gravity), name, the_soil, cols, channels, scales,
+                          held_out,
+                          held_out_folds(data.n_points, held_out, folds), rule, max_effects, tuple(candidates),
+                          baseline_sobol, candidate_sobol)
+
+
+def _channels(source, cols):
+    """(channels, scales): slip alone, or slip and sinkage when at least MIN_TRAIN slopes carry a sinkage."""
+    if "sinkage" not in cols or np.count_nonzero(np.isfinite(cols["sinkage"])) < MIN_TRAIN:
+        cols.pop("sinkage", None)
+        return (CHANNEL,), {CHANNEL: SLIP_SCALE}
+    z, s = cols["sinkage"][np.isfinite(cols["sinkage"])], cols[CHANNEL]
+    if not (np.std(z) > 0.0 and np.std(s) > 0.0):
+        raise ValueError(f"{source}: the sinkage (std {np.std(z):.3g} m) and the slip (std {np.std(s):.3g}) must "
+                         "vary over the slopes to weigh them")
+    # sigma_z = sigma_s std(z) / std(s): each channel weighs by its spread
+    return (CHANNEL, "sinkage"), {CHANNEL: SLIP_SCALE, "sinkage": SLIP_SCALE * float(np.std(z) / np.std(s))}
+
+
+def _check_split(data, scheme, folds, alpha):
+    """Enough slopes for the scheme: min_held_out(alpha) held out, MIN_TRAIN in every training set."""
+    n, need = data.n_points, min_held_out(alpha)
+    if scheme == "kfold":
+        held, train = n - 2, n - math.ceil((n - 2) / folds)
+        fewest = max(need + 2, folds + 2, MIN_TRAIN + 1)
+        what = f"{folds}-fold over the slopes"
+    else:
+        held, train = n - n // 2, n // 2
+        fewest = max(2 * need - 1, 2 * MIN_TRAIN)
+        what = "the upper half held out"
+    if held < need or train < MIN_TRAIN or held < len(held_out_folds(n, scheme, folds)):
+        raise ValueError(f"{data.source}: {n} slopes are too few for {what}: at least {need} slopes must be held out "
+                         f"(a Wilcoxon test of fewer cannot reach p < alpha = {alpha}) and every training set must "
+                         f"hold at least {MIN_TRAIN}; give at least {fewest} slopes")
 
 
 @dataclasses.dataclass(frozen=True)
 class HeldOut:
-    """A model fitted on the lower half, scored on the upper half.
+    """A model fitted on each fold's training set, scored on the slopes it held out.
 
     Attributes
     ----------
-    fit : validation.fitting.Fit
-        The lower-half fit.
-    predicted : (k,) array
-        Predicted slip at the held-out slopes.
-    losses : (k,) array
-        Squared normalised errors there.
+    fits : tuple of validation.fitting.Fit
+        One fit per fold.
+    rows : (k,) int array
+        The held-out rows, in slope order (:attr:`RoverLoopSetup.held`).
+    predicted : dict of str -> (k,) array
+        Predicted channels at those rows, each row by the fit of the fold that held it out.
+    losses : dict of str -> (k,) array
+        Squared normalised errors there (0 where the channel is not measured; PENALTY^2 where the model gives
+        no value, the fit's charge: the rover embeds).
+    scales : dict of str -> float
+        The channels' residual units.
 
     Examples
     --------
-    >>> h = HeldOut(None, np.array([0.3, 0.5]), np.array([1.0, 4.0]))
-    >>> h.score, h.channel_loss["slip"].tolist(), round(h.rms_slip, 6)
-    (2.5, [1.0, 4.0], 0.015811)
+    >>> h = HeldOut((None,), np.array([3, 4]), {"slip": np.array([0.3, 0.5])}, {"slip": np.array([1.0, 4.0])},
+    ...             {"slip": 0.01})
+    >>> h.score, h.channel_loss["slip"].tolist(), round(h.rms_slip, 6), h.rms_sinkage
+    (2.5, [1.0, 4.0], 0.015811, None)
     """
 
-    fit: object
-    predicted: np.ndarray
-    losses: np.ndarray
+    fits: tuple
+    rows: np.ndarray
+    predicted: dict
+    losses: dict
+    scales: dict
 
     @property
     def score(self) -> float:
-        """E, the mean squared normalised held-out error."""
-        return float(np.mean(self.losses))
+        """E, the mean squared normalised held-out error over every channel's cells."""
+        return float(np.mean(np.concatenate(list(self.losses.values()))))
+
+    def _rms(self, channel):
+        if channel not in self.losses:
+            return None
+        return float(self.scales[channel] * math.sqrt(np.mean(self.losses[channel])))
 
     @property
     def rms_slip(self) -> float:
         """RMS held-out slip error [-]."""
-        return float(SLIP_SCALE * math.sqrt(self.score))
+        return self._rms(CHANNEL)
+
+    @property
+    def rms_sinkage(self):
+        """RMS held-out sinkage error [m], or None without a sinkage channel."""
+        return self._rms("sinkage")
 
     @property
     def channel_loss(self) -> dict:
         """Per-slope losses by channel (validation.acceptance's interface)."""
-        return {CHANNEL: self.losses}
+        return self.losses
 
     @property
     def point_loss(self) -> np.ndarray:
-        """Per-slope losses."""
-        return self.losses
+        """Per-slope losses summed over the channels."""
+        return sum(self.losses.values())
 
 
 @dataclasses.dataclass(frozen=True)
@@ -336,19 +447,33 @@ def _fit(executor, jobs):
 
 def _job(setup, model, rows, starts):
     cols = setup.rows(rows)
-    return FitJob(model, cols, (CHANNEL,), {CHANNEL: SLIP_SCALE}, tuple(starts), BUDGET)
+    return FitJob(model, cols, setup.channels, setup.scales, tuple(starts), BUDGET)
 
 
 def _starts(model, informed, n_space=0, seed=0, declared=False):
     return starts_for(model, informed=informed, n_space=n_space, seed=seed, declared=declared)
 
 
-def _held_out(setup, model, fit) -> HeldOut:
-    test = setup.rows(setup.test)
-    predicted = model.predict(fit.values, test)[CHANNEL]
-    # squared normalised held-out error of each upper-half slope
-    losses = ((test[CHANNEL] - predicted) / SLIP_SCALE) ** 2
-    return HeldOut(fit, predicted, losses)
+def _held_out(setup, model, fits) -> HeldOut:
+    """``model`` with one fit per fold: each fold's held-out slopes predicted by its own fit."""
+    n = setup.columns[CHANNEL].size
+    predicted = {c: np.full(n, np.nan) for c in setup.channels}
+    for rows, fit in zip(setup.folds, fits):
+        out = model.predict(fit.values, setup.rows(rows))
+        for c in setup.channels:
+            predicted[c][rows] = out[c]
+    held, losses = setup.held, {}
+    for c in setup.channels:
+        y, p = setup.columns[c][held], predicted[c][held]
+        # squared normalised held-out error of each held-out slope (PENALTY^2: no prediction; 0: not measured)
+        loss = np.where(np.isfinite(p), ((y - p) / setup.scales[c]) ** 2, PENALTY ** 2)
+        losses[c] = np.where(np.isfinite(y), loss, 0.0)
+    return HeldOut(tuple(fits), held, {c: predicted[c][held] for c in setup.channels}, losses, setup.scales)
+
+
+def _fold_fits(setup, executor, model, starts_of) -> list:
+    """One fit of ``model`` per fold, on its training rows; ``starts_of(k)``: the informed starts of fold k."""
+    return _fit(executor, [_job(setup, model, setup.train(k), starts_of(k)) for k in range(len(setup.folds))])
 
 
 def _off_null(setup, model, rows, effect: str, values: dict) -> list:
@@ -367,8 +492,8 @@ def _off_null(setup, model, rows, effect: str, values: dict) -> list:
     cols = setup.rows(rows)
 
     def cost(start):
-        # S = sum of squared normalised slip residuals at the start
-        r = (cols[CHANNEL] - model.predict(start[1], cols)[CHANNEL]) / SLIP_SCALE
+        # S = sum over the channels of the squared normalised residuals at the start
+        r = residual_vector(model, start[1], cols, setup.channels, setup.scales)
         return float(r @ r)
 
     return [min((up, down), key=cost)]
@@ -408,19 +533,22 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
         else:
             pending.append((e, c, f, ref, label, lr))
     if pending:
-        say(f"rover loop: holding out {[p[0] for p in pending]} (fit the lower half, predict the upper)")
-        lower = _fit(executor, [_job(setup, c, setup.train, _starts(c, [("full-data optimum", f.values)] +
-                                                                     _off_null(setup, c, setup.train, e,
-                                                                               current_ho.fit.values)))
-                                for e, c, f, *_ in pending])
-        lower_nested = _fit(executor, [_job(setup, current, setup.train,
-                                            _starts(current, [("candidate's optimum", _nested(lf.values, current))]))
-                                       for lf in lower])
-        for (e, c, f, ref, label, lr), lf, lnf in zip(pending, lower, lower_nested):
-            ref_fit, _ = _better(current_ho.fit, lnf)
-            ref_ho = current_ho if ref_fit is current_ho.fit else _held_out(setup, current, ref_fit)
-            ho = _held_out(setup, c, lf)
-            v = judge(setup.rule, ref_ho, ho, lr, [CHANNEL])
+        say(f"rover loop: holding out {[p[0] for p in pending]} ({setup.description})")
+        K = len(setup.folds)
+        fold = _fit(executor, [_job(setup, c, setup.train(k), _starts(c, [("full-data optimum", f.values)] +
+                                                                    _off_null(setup, c, setup.train(k), e,
+                                                                              current_ho.fits[k].values)))
+                               for e, c, f, *_ in pending for k in range(K)])
+        fold_nested = _fit(executor, [_job(setup, current, setup.train(k % K),
+                                           _starts(current, [("candidate's optimum", _nested(cf.values, current))]))
+                                      for k, cf in enumerate(fold)])
+        for j, (e, c, f, ref, label, lr) in enumerate(pending):
+            cand_fits, nested_fits = fold[j * K:(j + 1) * K], fold_nested[j * K:(j + 1) * K]
+            ref_fits = [_better(cf, nf)[0] for cf, nf in zip(current_ho.fits, nested_fits)]
+            same = all(r is cf for r, cf in zip(ref_fits, current_ho.fits))
+            ref_ho = current_ho if same else _held_out(setup, current, ref_fits)
+            ho = _held_out(setup, c, cand_fits)
+            v = judge(setup.rule, ref_ho, ho, lr, list(setup.channels))
             trials.append(RoverTrial(e, f, ref, label, lr, "held out", v.reason, ho, ref_ho, v))
     order = {e: k for k, e in enumerate(names)}
     return tuple(sorted(trials, key=lambda t: order[t.effect]))
@@ -428,7 +556,8 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
 
 def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1, max_effects: int = 2,
                    workers: int | None = 1, progress=None, candidates=tuple(EFFECTS),
-                   baseline_sobol: int = BASELINE_SOBOL, candidate_sobol: int = 1) -> RoverLoopResult:
+                   baseline_sobol: int = BASELINE_SOBOL, candidate_sobol: int = 1, held_out: str = "kfold",
+                   folds: int = FOLDS) -> RoverLoopResult:
     """The rover loop on ``data`` (:class:`validation.rover_measured.RoverLevelData`, slip against slope).
 
     Parameters
@@ -444,6 +573,10 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
         Effects tried (default all).
     baseline_sobol, candidate_sobol : int
         Sobol starts of the baseline fit and of each candidate's full-data fit (:class:`RoverLoopSetup`).
+    held_out : str
+        ``"kfold"`` (default) or ``"upper_half"`` (module docstring).
+    folds : int
+        K of the K-fold scheme.
     workers : int or None
         Processes for the independent fits (1: in-line; None: min(2, cores)).
     progress : callable(str), optional
@@ -458,18 +591,18 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
     ()
     """
     t0 = time.perf_counter()
-    setup = rover_loop_setup(data, soil, alpha, min_gain, max_effects, candidates, baseline_sobol, candidate_sobol)
+    setup = rover_loop_setup(data, soil, alpha, min_gain, max_effects, candidates, baseline_sobol, candidate_sobol,
+                             held_out, folds)
     say = progress or (lambda m: None)
     executor = make_executor(workers)
     try:
-        base = RoverSlipModel(setup.rover, setup.soil, setup.gravity)
+        base = RoverSlipModel(setup.rover, setup.soil, setup.gravity, fit_k_phi="sinkage" in setup.channels)
         everything = np.arange(setup.columns[CHANNEL].size)
         say(f"rover loop: baseline fit (phi, K; {setup.baseline_sobol + 1} starts)")
         base_fit = _fit(executor, [_job(setup, base, everything, _starts(base, (), setup.baseline_sobol,
                                                                          declared=True))])[0]
-        lower = _fit(executor, [_job(setup, base, setup.train, _starts(base, [("full-data optimum", base_fit.values)],
-                                                                      declared=True))])[0]
-        base_ho = _held_out(setup, base, lower)
+        base_ho = _held_out(setup, base, _fold_fits(setup, executor, base, lambda k: _starts(
+            base, [("full-data optimum", base_fit.values)], declared=True)))
         current, current_fit, current_ho, steps = base, base_fit, base_ho, []
         for _ in range(max_effects):
             trials = _trials(setup, executor, current, current_fit, current_ho, say)
@@ -484,7 +617,7 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
                 break
     finally:
         executor.shutdown()
-    fits = [base_fit, lower] + [f for s in steps for t in s.trials for f in (t.fit, t.held_out and t.held_out.fit)
-                                if f is not None]
+    fits = [base_fit, *base_ho.fits] + [f for s in steps for t in s.trials
+                                        for f in (t.fit, *(t.held_out.fits if t.held_out else ()))]
     return RoverLoopResult(setup, base, current, base_fit, current_fit, base_ho, current_ho, tuple(steps),
                            time.perf_counter() - t0, int(sum(f.nfev for f in fits)))

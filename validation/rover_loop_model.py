@@ -7,7 +7,10 @@ every wheel, one common slip). It follows the model protocol of :mod:`validation
 (:mod:`validation.fitting`, :mod:`validation.multistart`) fit it unchanged.
 
 Baseline: smooth wheels on fresh soil, the file's soil with phi and K fitted (k_c, k_phi, n, c held at the
-soil's values: a slip-vs-slope curve alone does not separate them). A slope the model does not climb steadily
+soil's values: a slip-vs-slope curve alone does not separate them); when the data carry the mean wheel sinkage at
+each slope, k_phi is fitted too (``fit_k_phi``: it sets the sinkage's level, which a library soil does not
+know for the test's sand). The predicted sinkage is the mean over the six wheels of the depth below the
+undisturbed surface (at the grouser tips for a grousered wheel). A slope the model does not climb steadily
 (no slip below 1 pulls the rover up) predicts slip 1: the rover embeds.
 
 Candidate effects (:data:`EFFECTS`, one parameter each, null in brackets):
@@ -37,6 +40,7 @@ h_g            ``h_g``             grouser height                               
 n_1            ``n_1``             slip-sinkage growth of the sinkage exponent      1
 d_phi          ``d_phi``           slope dependence of phi                          rad/rad
 d_K            ``d_logK``          slope dependence of ln K                         1/rad
+k_phi          ``k_phi``           frictional modulus (fitted with sinkage data)    N/m^(n+2)
 =============  ==================  ===============================================  ======
 """
 from __future__ import annotations
@@ -50,11 +54,11 @@ import numpy as np
 import terra
 from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover, rover_wheel
 from rovers.rover_models import load_rover
-from validation.rover_level import predict_rover_slip
+from validation.rover_level import LinearPitch, predict_rover_slip
 from validation.wheel_model import Parameter
 from validation.wheel_prediction import RowPrediction
 
-__all__ = ["rover_model", "RoverEffect", "EFFECTS", "BASELINE", "RoverSlipModel", "EMBEDDED_SLIP", "DEFAULT_GROUSERS"]
+__all__ = ["rover_model", "linear_pitch", "RoverEffect", "EFFECTS", "BASELINE", "K_PHI", "RoverSlipModel", "EMBEDDED_SLIP", "DEFAULT_GROUSERS"]
 
 #: slip predicted at a slope without a steady climb (the rover embeds)
 EMBEDDED_SLIP = 1.0
@@ -68,6 +72,9 @@ _SPEED = 0.05
 #: the fitted baseline parameters (bounds: loose to dense sands, Wong 2008 Table 2.3 spans phi 28-36 deg)
 BASELINE = (Parameter("phi", "rad", math.radians(15.0), math.radians(50.0), description="friction angle"),
             Parameter("K", "m", 1.0e-3, 0.2, log=True, description="shear modulus"))
+#: fitted beside phi and K when the data carry sinkage: the level of the sinkage (Eq. 1's frictional modulus;
+#: Wong 2008 Table 2.3 spans about 1e5 to 5e6 N/m^(n+2) for sands and loams)
+K_PHI = Parameter("k_phi", "N/m^(n+2)", 1.0e4, 1.0e8, log=True, description="frictional modulus of Eq. 1")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -120,6 +127,12 @@ def rover_model(rover: str, gravity: float):
     return load_rover(rover, (0.0, 0.0, -float(gravity)))
 
 
+@functools.lru_cache(maxsize=8)
+def linear_pitch(rover: str, gravity: float) -> LinearPitch:
+    """The first-order chassis pitch of :func:`rover_model` (``rover``, ``gravity``), once per process."""
+    return LinearPitch.of(rover_model(rover, gravity))
+
+
 def _per_row(values, name, n):
     return np.broadcast_to(np.asarray(values[name], dtype=float), (n,))
 
@@ -138,6 +151,9 @@ class RoverSlipModel:
         g [m/s^2].
     effects : tuple of str
         Names of :data:`EFFECTS` switched on, in order.
+    fit_k_phi : bool
+        Fit k_phi (:data:`K_PHI`) beside phi and K: the data carry sinkage, whose level k_phi sets (held at the
+        soil's value otherwise: the slip curve alone does not separate it).
 
     Examples
     --------
@@ -153,6 +169,7 @@ class RoverSlipModel:
     soil: object
     gravity: float
     effects: tuple = ()
+    fit_k_phi: bool = False
 
     def __post_init__(self):
         unknown = [e for e in self.effects if e not in EFFECTS]
@@ -166,13 +183,17 @@ class RoverSlipModel:
 
     @property
     def parameters(self) -> tuple:
-        """Fitted parameters: phi, K, then each effect's."""
-        return BASELINE + tuple(p for e in self.effects for p in EFFECTS[e].parameters)
+        """Fitted parameters: phi, K (k_phi with sinkage data), then each effect's."""
+        return self._baseline + tuple(p for e in self.effects for p in EFFECTS[e].parameters)
+
+    @property
+    def _baseline(self) -> tuple:
+        return BASELINE + ((K_PHI,) if self.fit_k_phi else ())
 
     @property
     def dof(self) -> int:
         """Parameters counted by the likelihood ratio (a switch counts one)."""
-        return len(BASELINE) + sum(EFFECTS[e].dof for e in self.effects)
+        return len(self._baseline) + sum(EFFECTS[e].dof for e in self.effects)
 
     def with_effect(self, name: str) -> "RoverSlipModel":
         """This model with one more effect."""
@@ -181,11 +202,13 @@ class RoverSlipModel:
     def start_values(self) -> dict:
         """The soil's phi and K, every effect parameter at its null."""
         v = {"phi": float(self.soil.phi), "K": float(self.soil.K)}
+        if self.fit_k_phi:
+            v["k_phi"] = float(self.soil.k_phi)
         v.update({p.name: EFFECTS[e].null for e in self.effects for p in EFFECTS[e].parameters})
         return v
 
     def _row_keys(self, values, slope):
-        """Per-row (phi, K, h_g, n_1) after the slope dependences."""
+        """Per-row (phi, K, h_g, n_1, k_phi) after the slope dependences."""
         n = slope.size
         phi, K = _per_row(values, "phi", n).copy(), _per_row(values, "K", n).copy()
         if "phi_slope" in self.effects:
@@ -196,7 +219,8 @@ class RoverSlipModel:
             K = K * np.exp(_per_row(values, "d_logK", n) * slope)
         h_g = _per_row(values, "h_g", n) if "grousers" in self.effects else np.zeros(n)
         n_1 = _per_row(values, "n_1", n) if "slip_sinkage" in self.effects else np.zeros(n)
-        return np.column_stack([np.clip(phi, 1e-3, 0.5 * math.pi - 1e-3), np.clip(K, 1e-5, 1.0), h_g, n_1])
+        k_phi = _per_row(values, "k_phi", n) if self.fit_k_phi else np.full(n, float(self.soil.k_phi))
+        return np.column_stack([np.clip(phi, 1e-3, 0.5 * math.pi - 1e-3), np.clip(K, 1e-5, 1.0), h_g, n_1, k_phi])
 
     def _quasi_static(self, h_g, n_1):
         options = QuasiStaticOptions(grousers=False, multipass="multipass" in self.effects, slip_sinkage=float(n_1))
@@ -218,16 +242,17 @@ class RoverSlipModel:
         slip, sinkage = np.full(slope.size, EMBEDDED_SLIP), np.full(slope.size, np.nan)
         unique, group = np.unique(keys, axis=0, return_inverse=True)
         models = {}
-        for g, (phi, K, h_g, n_1) in enumerate(unique):
+        for g, (phi, K, h_g, n_1, k_phi) in enumerate(unique):
             rows = np.flatnonzero(group.ravel() == g)
             if (h_g, n_1) not in models:
                 models[(h_g, n_1)] = self._quasi_static(h_g, n_1)
             options, qs = models[(h_g, n_1)]
-            soil = self.soil.replace(phi=float(phi), K=float(K))
+            soil = self.soil.replace(phi=float(phi), K=float(K), k_phi=float(k_phi))
             try:
                 p = predict_rover_slip(rover_model(self.rover, self.gravity), soil, self.gravity, _SPEED, slope[rows],
                                        options, slope_is_pitch=True, model=qs,
-                                       with_limit=False, pitch_steps=PITCH_STEPS)
+                                       with_limit=False, pitch_steps=PITCH_STEPS,
+                                       pitch_of=linear_pitch(self.rover, self.gravity))
             except (ValueError, RuntimeError, FloatingPointError):
                 continue          # a soil that cannot carry the rover (or no settled pitch): it embeds
             ok = np.isfinite(p.slip)

@@ -1,8 +1,9 @@
 """The rover loop's outputs: strict ``loop.json`` (every null with its reason) and ``report.html`` (slip against
 slope: data, baseline, final; the candidates' table), and the pieces the validation report reuses.
 
-Curves are the fitted models evaluated on a fine slope grid over the data's range (:data:`CURVE_POINTS` slopes):
-the full-data fits, and the lower-half fits extrapolated over the upper half (what the held-out score measures).
+Curves are the full-data fits evaluated on a fine slope grid over the data's range (:data:`CURVE_POINTS`
+slopes); the held-out predictions (each held-out slope by the fit of the fold that left it out: what the
+held-out score measures) are drawn as points beside the data. A file with sinkage gets a second row of panels.
 """
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ from validation import html as H
 from validation.rover_loop import SLIP_SCALE
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
 
-__all__ = ["CURVE_POINTS", "Curves", "loop_curves", "rover_loop_document", "candidates_rows", "candidates_table",
+__all__ = ["CURVE_POINTS", "Curves", "loop_curves", "rms_all", "rover_loop_document", "candidates_rows", "candidates_table",
            "loop_figure", "write_rover_loop_report", "interval95"]
 
 #: slopes of the plotted curves
@@ -28,43 +29,40 @@ _Z95 = 1.959963984540054
 
 @dataclasses.dataclass(frozen=True)
 class Curves:
-    """Slip of the baseline and final models on a fine slope grid (rad), full-data and lower-half fits.
+    """Slip (and sinkage, when fitted) of the baseline and final full-data fits on a fine slope grid (rad).
 
     Examples
     --------
-    >>> c = Curves(np.radians([2.0, 4.0]), np.array([0.1, 0.2]), np.array([0.1, 0.2]), np.array([0.1, 0.25]),
-    ...            np.array([0.1, 0.2]))
-    >>> c.baseline_held_out[1]
+    >>> c = Curves(np.radians([2.0, 4.0]), {"slip": np.array([0.1, 0.2])}, {"slip": np.array([0.1, 0.25])})
+    >>> c.final["slip"][1]
     np.float64(0.25)
     """
 
     slope: np.ndarray
-    baseline: np.ndarray
-    final: np.ndarray
-    baseline_held_out: np.ndarray
-    final_held_out: np.ndarray
+    baseline: dict
+    final: dict
 
 
 def loop_curves(result) -> Curves:
-    """The four curves of ``result`` (a :class:`validation.rover_loop.RoverLoopResult`) on :data:`CURVE_POINTS`
-    slopes spanning its data.
+    """The curves of ``result`` (a :class:`validation.rover_loop.RoverLoopResult`) on :data:`CURVE_POINTS`
+    slopes spanning its data, channel by channel.
 
     Examples
     --------
-    On a loop's result ``r`` (four model evaluations, about 2 s):
+    On a loop's result ``r`` (two model evaluations, about a second):
 
     >>> c = loop_curves(r)                                                    # doctest: +SKIP
-    >>> c.slope.size                                                          # doctest: +SKIP
-    40
+    >>> c.slope.size, sorted(c.baseline)                                      # doctest: +SKIP
+    (40, ['slip'])
     """
     s = result.setup.columns["slope"]
     grid = {"slope": np.linspace(float(s.min()), float(s.max()), CURVE_POINTS)}
 
-    def slip(model, fit):
-        return model.predict(fit.values, grid)["slip"]
+    def curves(model, fit):
+        out = model.predict(fit.values, grid)
+        return {c: out[c] for c in result.setup.channels}
 
-    return Curves(grid["slope"], slip(result.baseline, result.baseline_fit), slip(result.final, result.final_fit),
-                  slip(result.baseline, result.baseline_held_out.fit), slip(result.final, result.final_held_out.fit))
+    return Curves(grid["slope"], curves(result.baseline, result.baseline_fit), curves(result.final, result.final_fit))
 
 
 def interval95(fit, name):
@@ -85,15 +83,30 @@ def interval95(fit, name):
     return [v - _Z95 * se, v + _Z95 * se]
 
 
-def _fit_record(model, fit, ho):
+def rms_all(fit, channel, scales) -> float:
+    """RMS error of ``channel`` over every slope of a full-data ``fit`` (its unit: slip 1, sinkage m).
+
+    Examples
+    --------
+    >>> import types
+    >>> fit = types.SimpleNamespace(channel_cost={"slip": 8.0}, channel_rows={"slip": 2})
+    >>> rms_all(fit, "slip", {"slip": 0.01})
+    0.02
+    """
+    # scale * sqrt(S_c / n_c)
+    return float(scales[channel] * math.sqrt(fit.channel_cost[channel] / fit.channel_rows[channel]))
+
+
+def _fit_record(model, fit, ho, scales):
     conv = fit.convergence.as_dict() if fit.convergence is not None else None
+    held = {"score": ho.score, "fold_values": [dict(f.values) for f in ho.fits]}
+    for c in ho.predicted:
+        held.update({f"rms_{c}": ho._rms(c), f"predicted_{c}": ho.predicted[c]})
     return {"model": model.name, "effects": list(model.effects), "values": dict(fit.values),
             "stderr": {p.name: fit.stderr.get(p.name) for p in model.parameters},
             "interval95": {p.name: interval95(fit, p.name) for p in model.parameters},
-            "cost": fit.cost, "rms_slip_all": SLIP_SCALE * math.sqrt(fit.cost / fit.n_residuals),
-            "convergence": conv, "warnings": list(fit.poorly_identified),
-            "held_out": {"rms_slip": ho.rms_slip, "score": ho.score, "predicted_slip": ho.predicted,
-                         "lower_half_values": dict(ho.fit.values)}}
+            "cost": fit.cost, **{f"rms_{c}_all": rms_all(fit, c, scales) for c in scales},
+            "convergence": conv, "warnings": list(fit.poorly_identified), "held_out": held}
 
 
 def _trial_record(t):
@@ -104,6 +117,10 @@ def _trial_record(t):
             "held_out_gain": None if v is None else v.gain, "wilcoxon_p": None if v is None else v.p_value,
             "held_out_rms_slip": None if t.held_out is None else t.held_out.rms_slip,
             "reference_held_out_rms_slip": None if t.reference_held_out is None else t.reference_held_out.rms_slip,
+            **({} if t.fit.channel_rows.get("sinkage") is None else {
+                "held_out_rms_sinkage": None if t.held_out is None else t.held_out.rms_sinkage,
+                "reference_held_out_rms_sinkage": None if t.reference_held_out is None else
+                t.reference_held_out.rms_sinkage}),
             "reason": t.reason}
 
 
@@ -122,7 +139,8 @@ def _reasons(doc, found, path="", out=None):
     elif doc is None:
         leaf = path.rsplit(".", 1)[-1]
         parent = path.rsplit(".", 2)[-2] if path.count(".") >= 1 else ""
-        if leaf in ("held_out_gain", "wilcoxon_p", "held_out_rms_slip", "reference_held_out_rms_slip"):
+        if leaf in ("held_out_gain", "wilcoxon_p", "held_out_rms_slip", "reference_held_out_rms_slip",
+                    "held_out_rms_sinkage", "reference_held_out_rms_sinkage"):
             out[path] = "not held out: the candidate failed (c) or (d) on the full-data fits"
         elif parent in ("stderr", "interval95"):
             out[path] = "parameter on a bound of its interval: no standard error or interval"
@@ -150,25 +168,25 @@ def rover_loop_document(result, curves: Curves) -> dict:
     deg = np.degrees
     return {
         "kind": "rover_level", "source": s.source, "rover": s.rover, "gravity_m_s2": s.gravity, "soil": s.soil_name,
-        "channels": ["slip"],
-        "held_out_scheme": "fit the lower half of the slopes, predict the upper half (the slip curve is monotone: "
-                           "K-fold would only interpolate)",
-        "n_slopes": int(s.columns["slip"].size), "train_slopes_deg": deg(s.columns["slope"][s.train]),
-        "held_out_slopes_deg": deg(s.columns["slope"][s.test]),
-        "data": {"slope_deg": deg(s.columns["slope"]), "slip": s.columns["slip"]},
+        "channels": list(s.channels), "scales": dict(s.scales),
+        "held_out_scheme": s.scheme, "held_out_description": s.description,
+        "n_slopes": int(s.columns["slip"].size), "held_out_slopes_deg": deg(s.columns["slope"][s.held]),
+        "folds_held_out_slopes_deg": [deg(s.columns["slope"][f]) for f in s.folds],
+        "data": {"slope_deg": deg(s.columns["slope"]), **{c: s.columns[c] for c in s.channels}},
         "rule": {"alpha": s.rule.alpha, "min_gain": s.rule.min_gain, "max_delta_aic": s.rule.max_delta_aic},
         "settings": {"slip_scale": SLIP_SCALE, "baseline_sobol": s.baseline_sobol,
                      "candidate_sobol": s.candidate_sobol, "candidates": list(s.candidates),
                      "max_effects": s.max_effects, "pitch_steps": PITCH_STEPS,
-                     "baseline": "smooth wheels, fresh soil, phi and K fitted; k_c, k_phi, n, c of the soil held"},
-        "baseline": _fit_record(result.baseline, result.baseline_fit, result.baseline_held_out),
-        "final": _fit_record(result.final, result.final_fit, result.final_held_out),
+                     "baseline": "smooth wheels, fresh soil, phi and K fitted" + (
+                         ", k_phi fitted (sinkage data); k_c, n, c of the soil held" if "sinkage" in s.channels
+                         else "; k_c, k_phi, n, c of the soil held")},
+        "baseline": _fit_record(result.baseline, result.baseline_fit, result.baseline_held_out, s.scales),
+        "final": _fit_record(result.final, result.final_fit, result.final_held_out, s.scales),
         "effects_added": list(result.effects_added),
         "steps": [{"model": st.model, "added": st.added, "trials": [_trial_record(t) for t in st.trials]}
                   for st in result.steps],
-        "curves": {"slope_deg": deg(curves.slope), "baseline_slip": curves.baseline, "final_slip": curves.final,
-                   "baseline_lower_half_slip": curves.baseline_held_out,
-                   "final_lower_half_slip": curves.final_held_out},
+        "curves": {"slope_deg": deg(curves.slope), **{f"baseline_{c}": v for c, v in curves.baseline.items()},
+                   **{f"final_{c}": v for c, v in curves.final.items()}},
         "runtime_s": result.runtime_s, "evaluations": result.evaluations,
     }
 
@@ -208,13 +226,17 @@ def candidates_table(result) -> str:
     return H.table(["step", "candidate", "fitted", "held-out gain", "Wilcoxon p", "LR p", "Delta AIC", "verdict"],
                    candidates_rows(result),
                    f"Candidates, one parameter each (multipass a switch). Rule: gain >= {result.setup.rule.min_gain} "
-                   f"and Wilcoxon p < {result.setup.rule.alpha} on the upper half held out, LR p < "
+                   f"and Wilcoxon p < {result.setup.rule.alpha} on the held-out slopes ({result.setup.description}), LR p < "
                    f"{result.setup.rule.alpha} and Delta AIC < 0 on the full-data fits; empty cells: not held out.")
 
 
+_LABEL = {"slip": "travel slip [-]", "sinkage": "mean wheel sinkage [mm]"}
+_UNIT = {"slip": 1.0, "sinkage": 1e3}
+
+
 def loop_figure(result, curves: Curves, path=None) -> str:
-    """Slip against slope: data, baseline and final fits (left: all slopes; right: lower half fitted, upper half
-    predicted); the figure's HTML (and a PNG at ``path`` if given).
+    """Per channel (slip; sinkage when fitted) against slope: data with the baseline and final full-data fits
+    (left) and the held-out predictions at the held-out slopes (right); the figure's HTML (and a PNG at ``path``).
 
     Examples
     --------
@@ -222,44 +244,55 @@ def loop_figure(result, curves: Curves, path=None) -> str:
     True
     """
     s = result.setup
-    fig, axes = H.figure(1, 2, 11.0, 4.0)
-    a = np.degrees(s.columns["slope"])
-    grid = np.degrees(curves.slope)
-    for ax, (base, final), title in ((axes[0, 0], (curves.baseline, curves.final), "fitted on all slopes"),
-                                     (axes[0, 1], (curves.baseline_held_out, curves.final_held_out),
-                                      "fitted on the lower half, upper half predicted")):
-        ax.plot(a[s.train], s.columns["slip"][s.train], "ks", ms=5, label="data (lower half)")
-        ax.plot(a[s.test], s.columns["slip"][s.test], "ks", ms=5, mfc="none", label="data (upper half)")
-        ax.plot(grid, base, "-", color="tab:blue", label=f"baseline ({result.baseline.name})")
+    fig, axes = H.figure(len(s.channels), 2, 11.0, 4.0 * len(s.channels))
+    a, grid, held = np.degrees(s.columns["slope"]), np.degrees(curves.slope), s.held
+    for row, c in enumerate(s.channels):
+        y = _UNIT[c] * s.columns[c]
+        left, right = axes[row, 0], axes[row, 1]
+        left.plot(a, y, "ks", ms=5, label="data")
+        left.plot(grid, _UNIT[c] * curves.baseline[c], "-", color="tab:blue", label=f"baseline ({result.baseline.name})")
         if result.effects_added:
-            ax.plot(grid, final, "-", color="tab:red", label=f"final ({result.final.name})")
-        ax.axvline(0.5 * (a[s.train[-1]] + a[s.test[0]]), color="0.6", ls=":", lw=1)
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("slope (rover pitch) [deg]")
-        ax.set_ylabel("travel slip [-]")
-        ax.set_ylim(0.0, 1.05)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+            left.plot(grid, _UNIT[c] * curves.final[c], "-", color="tab:red", label=f"final ({result.final.name})")
+        left.set_title(f"{c}: fitted on all slopes", fontsize=9)
+        right.plot(a, y, "ks", ms=5, mfc="none", label="data")
+        right.plot(a[held], _UNIT[c] * result.baseline_held_out.predicted[c], "x", color="tab:blue", ms=7,
+                   label="baseline, held out")
+        if result.effects_added:
+            right.plot(a[held], _UNIT[c] * result.final_held_out.predicted[c], "+", color="tab:red", ms=8,
+                       label="final, held out")
+        right.set_title(f"{c}: each held-out slope predicted by the fit that left it out", fontsize=9)
+        for ax in (left, right):
+            ax.set_xlabel("slope (rover pitch) [deg]")
+            ax.set_ylabel(_LABEL[c])
+            if c == "slip":
+                ax.set_ylim(0.0, 1.05)
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
     if path is not None:
         fig.savefig(path, dpi=90)
-    return H.figure_html(fig, f"{os.path.basename(s.source)}: slip against slope, the quasi-static rover model "
-                              "(slip 1: no steady climb). Left: fitted on all slopes; right: fitted on the lower "
-                              "half and extrapolated over the upper half, which is what the held-out score "
-                              f"measures (RMS {result.baseline_held_out.rms_slip:.4f} baseline, "
-                              f"{result.final_held_out.rms_slip:.4f} final).")
+    rms = f"RMS slip {result.baseline_held_out.rms_slip:.4f} baseline, {result.final_held_out.rms_slip:.4f} final"
+    if "sinkage" in s.channels:
+        rms += (f"; sinkage {1e3 * result.baseline_held_out.rms_sinkage:.2f} mm baseline, "
+                f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm final")
+    return H.figure_html(fig, f"{os.path.basename(s.source)}: the quasi-static rover model against slope (slip 1: no "
+                              "steady climb). Left: fitted on all slopes; right: the held-out predictions, what the "
+                              f"held-out score measures ({s.description}; {rms}).")
 
 
 def _summary(result) -> str:
     added = ", ".join(result.effects_added) or "none"
-    b, f = result.baseline_fit, result.final_fit
-    return (f"Rover {result.setup.rover} at g = {result.setup.gravity:g} m/s^2 on {result.setup.soil_name} (phi and K "
-            f"fitted; baseline phi = {math.degrees(b.values['phi']):.2f} deg, K = {1000 * b.values['K']:.1f} mm, "
-            f"n_agree {b.convergence.n_agree} of {b.convergence.n_starts} starts). Effects added: {added}. "
-            f"Held-out RMS slip (upper half predicted from the lower): {result.baseline_held_out.rms_slip:.4f} -> "
-            f"{result.final_held_out.rms_slip:.4f}; all slopes fitted: RMS "
-            f"{SLIP_SCALE * math.sqrt(b.cost / b.n_residuals):.4f} -> "
-            f"{SLIP_SCALE * math.sqrt(f.cost / f.n_residuals):.4f}."
-            f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations).")
+    b, f, s = result.baseline_fit, result.final_fit, result.setup
+    k_phi = f", k_phi = {b.values['k_phi']:.4g} N/m^(n+2)" if "k_phi" in b.values else ""
+    text = (f"Rover {s.rover} at g = {s.gravity:g} m/s^2 on {s.soil_name} (fitted: phi, K"
+            f"{', k_phi' if k_phi else ''}; baseline phi = {math.degrees(b.values['phi']):.2f} deg, K = "
+            f"{1000 * b.values['K']:.1f} mm{k_phi}, n_agree {b.convergence.n_agree} of {b.convergence.n_starts} "
+            f"starts). Effects added: {added}. Held-out RMS slip ({s.description}): "
+            f"{result.baseline_held_out.rms_slip:.4f} -> {result.final_held_out.rms_slip:.4f}; all slopes fitted: "
+            f"RMS {rms_all(b, 'slip', s.scales):.4f} -> {rms_all(f, 'slip', s.scales):.4f}.")
+    if "sinkage" in s.channels:
+        text += (f" Sinkage, held out: {1e3 * result.baseline_held_out.rms_sinkage:.2f} -> "
+                 f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm.")
+    return text + f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
 
 
 def write_rover_loop_report(result, out_dir) -> dict:
@@ -277,10 +310,9 @@ def write_rover_loop_report(result, out_dir) -> dict:
     paths = {"loop.json": os.path.join(out_dir, "loop.json"), "report.html": os.path.join(out_dir, "report.html")}
     strict_json.write_json(paths["loop.json"], plain, indent=1, reasons=_reasons(plain, found))
     parts = [H.paragraph(_summary(result)), loop_figure(result, curves), candidates_table(result),
-             H.paragraph("Held-out scheme: the lower half of the slopes is fitted and the upper half predicted (the "
-                         "slip curve is monotone and steepens towards the climb limit: K-fold over slopes would only "
-                         "interpolate between neighbours). Reference of each candidate: the better of the current fit "
-                         "and the current model refitted from the candidate's optimum with the effect at its null.")]
+             H.paragraph(f"Held-out scheme: {result.setup.description}. Reference of each candidate, fold by fold: "
+                         "the better of the current model's fit and its refit from the candidate's optimum with the "
+                         "effect at its null.")]
     with open(paths["report.html"], "w", encoding="utf-8") as fh:
         fh.write(H.page(f"rovermob loop (rover level): {os.path.basename(result.setup.source)}", parts))
     return paths

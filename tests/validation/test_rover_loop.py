@@ -21,10 +21,10 @@ from rovers.cli import main
 from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover
 from validation.fitting import Fit
 from validation.multistart import Convergence
-from validation.rover_level import predict_rover_slip
+from validation.rover_level import chassis_pitch, predict_rover_slip
 from validation.rover_level_scarecrow import scarecrow_data
 from validation.rover_loop import HeldOut, min_held_out, rover_loop_setup, run_rover_loop
-from validation.rover_loop_model import RoverSlipModel, rover_model
+from validation.rover_loop_model import RoverSlipModel, linear_pitch, rover_model
 from validation.rover_loop_report import write_rover_loop_report
 from validation.rover_measured import RoverLevelData, write_rover_level_csv
 from validation.rover_synthetic import synthetic_rover_data
@@ -48,7 +48,8 @@ def test_model_is_the_quasi_static_prediction_with_each_effect():
 
     def direct(options, soil=SOIL, slopes=a):
         return predict_rover_slip(sc, soil, G, 0.05, slopes, options, slope_is_pitch=True,
-                                  model=QuasiStaticRover.of(sc, options), with_limit=False, pitch_steps=1).slip
+                                  model=QuasiStaticRover.of(sc, options), with_limit=False, pitch_steps=1,
+                                  pitch_of=linear_pitch("scarecrow", G)).slip
 
     base = m.predict(m.start_values(), {"slope": a})["slip"]
     np.testing.assert_allclose(base, direct(QuasiStaticOptions(False, False)), rtol=1e-12)
@@ -69,6 +70,25 @@ def test_model_is_the_quasi_static_prediction_with_each_effect():
     np.testing.assert_allclose(got, one, rtol=1e-12)
     # d_phi > 0 raises phi on every slope > 0: the slip falls at each
     assert np.all(np.diff(base) > 0) and np.all(got < base)
+
+
+def test_linear_pitch_is_the_exact_pitch_to_first_order():
+    sc = rover_model("scarecrow", G)
+    lin = linear_pitch("scarecrow", G)
+    depths = 0.03 + 0.02 * np.random.default_rng(3).random((40, 6))     # depth differences up to 20 mm
+    exact = chassis_pitch(sc, depths)
+    err = np.abs(lin(depths) - exact)
+    # second order in the differences: 1e-3 deg at 20 mm against pitches of a few tenths of a degree
+    assert np.degrees(err.max()) < 2e-3 and np.degrees(np.abs(exact).max()) > 0.2
+    # halving the differences quarters the error (a first-order expansion)
+    half = 0.04 + 0.5 * (depths - 0.04)
+    assert np.abs(lin(half) - chassis_pitch(sc, half)).max() < 0.3 * err.max()
+    # the loop's model with it against the exact pitch: slips within 1e-4
+    m = RoverSlipModel("scarecrow", SOIL, G)
+    a = np.radians([4.0, 9.0, 13.0])
+    exact_slip = predict_rover_slip(sc, SOIL, G, 0.05, a, QuasiStaticOptions(False, False), slope_is_pitch=True,
+                                    with_limit=False, pitch_steps=1).slip
+    assert np.abs(m.predict(m.start_values(), {"slope": a})["slip"] - exact_slip).max() < 1e-4
 
 
 def test_one_pitch_step_is_close_to_the_converged_pitch():
@@ -93,13 +113,27 @@ def test_min_held_out_is_the_wilcoxon_floor(alpha):
     assert stats.wilcoxon(np.arange(1.0, n), alternative="greater").pvalue >= alpha
 
 
-def test_setup_splits_lower_and_upper_half_and_refuses_bad_input():
+def test_setup_holds_out_interior_slopes_in_interleaved_folds_and_refuses_too_few():
     s = rover_loop_setup(_data(14))
-    assert s.train.tolist() == list(range(7)) and s.test.tolist() == list(range(7, 14))
+    # interior row k held out in fold (k - 1) mod 5; the lowest and highest slope in every training set
+    assert [f.tolist() for f in s.folds] == [[1, 6, 11], [2, 7, 12], [3, 8], [4, 9], [5, 10]]
+    assert s.held.tolist() == list(range(1, 13))
+    for k in range(5):
+        assert set(s.train(k)) | set(s.folds[k]) == set(range(14)) and {0, 13} <= set(s.train(k))
     assert np.all(np.diff(s.columns["slope"]) > 0)
-    assert rover_loop_setup(_data(13)).test.size == 7        # the upper half of an odd count is the larger
-    with pytest.raises(ValueError, match="12 slopes are too few to split.*at least 13 slopes"):
-        rover_loop_setup(_data(12))
+    # at alpha 0.01 a Wilcoxon test needs 7 held-out slopes: 9 slopes (7 interior) suffice, 8 do not
+    assert rover_loop_setup(_data(9)).held.size == 7
+    with pytest.raises(ValueError, match="8 slopes are too few for 5-fold.*at least 9 slopes"):
+        rover_loop_setup(_data(8))
+    u = rover_loop_setup(_data(14), held_out="upper_half")
+    assert u.train(0).tolist() == list(range(7)) and u.held.tolist() == list(range(7, 14))
+    assert rover_loop_setup(_data(13), held_out="upper_half").held.size == 7   # the upper half of an odd count
+    with pytest.raises(ValueError, match="12 slopes are too few for the upper half.*at least 13 slopes"):
+        rover_loop_setup(_data(12), held_out="upper_half")
+    with pytest.raises(ValueError, match="held_out = 'random' must be one of kfold, upper_half"):
+        rover_loop_setup(_data(14), held_out="random")
+    with pytest.raises(ValueError, match=r"folds = 1 must be a whole number in \[2, 20\]"):
+        rover_loop_setup(_data(14), folds=1)
     with pytest.raises(ValueError, match="rover 'curiosity' is not a shipped rover"):
         rover_loop_setup(_data(14, rover="curiosity"))
     with pytest.raises(ValueError, match="this file is sinkage_vs_slip"):
@@ -117,7 +151,7 @@ def test_setup_splits_lower_and_upper_half_and_refuses_bad_input():
 def test_cli_refuses_single_wheel_options_before_any_work(tmp_path):
     path = tmp_path / "rover.csv"
     write_rover_level_csv(_data(14), path)
-    for extra, word in ((["--folds", "3"], "--folds"), (["--plates", "pavlov"], "--plates"),
+    for extra, word in ((["--folds", "1"], "folds = 1"), (["--plates", "pavlov"], "--plates"),
                         (["--fit", "phi"], "--fit"), (["--soil", "moon_dust"], "moon_dust")):
         err = io.StringIO()
         with contextlib.redirect_stderr(err):
@@ -154,8 +188,10 @@ class _Stand:
                            convergence=Convergence(("declared", "sobol 0"), (cost, cost), (1, 1), (True, True), 0)))
         return out
 
-    def held_out(self, setup, model, fit):
-        return HeldOut(fit, np.zeros(setup.test.size), np.asarray(self.losses[model.name], dtype=float))
+    def held_out(self, setup, model, fits):
+        losses = np.asarray(self.losses[model.name], dtype=float)
+        assert losses.size == setup.held.size == 16          # the 16 interior slopes of the Scarecrow file
+        return HeldOut(tuple(fits), setup.held, {"slip": np.zeros(16)}, {"slip": losses}, setup.scales)
 
 
 def _run(monkeypatch, costs, losses, candidates=("slip_sinkage",), max_effects=1):
@@ -174,7 +210,7 @@ def _cost_for(lam, base=100.0, n=18):
 def test_likelihood_ratio_threshold(monkeypatch, lam, accepted):
     costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
              ("baseline + slip_sinkage", "all", ""): _cost_for(lam), ("baseline + slip_sinkage", "lower", ""): 40.0}
-    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5)})
+    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, 0.5)})
     t = r.steps[0].trials[0]
     assert t.accepted is accepted and r.effects_added == (("slip_sinkage",) if accepted else ())
     assert (t.stage == "held out") is accepted     # failing (d) on the full-data fits: not held out
@@ -184,7 +220,7 @@ def test_likelihood_ratio_threshold(monkeypatch, lam, accepted):
 def test_held_out_gain_threshold(monkeypatch, ratio, accepted):
     costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
              ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
-    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, ratio)})
+    r, _ = _run(monkeypatch, costs, {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, ratio)})
     t = r.steps[0].trials[0]
     assert t.stage == "held out" and t.accepted is accepted
     assert abs(t.gain - (1.0 - ratio)) < 1e-12 and t.verdict.p_value < 0.01
@@ -193,9 +229,9 @@ def test_held_out_gain_threshold(monkeypatch, ratio, accepted):
 def test_wilcoxon_threshold(monkeypatch):
     costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
              ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
-    # a large gain carried by one slope: the paired test (8 of 9 slopes worse) refuses it
-    cand = np.r_[np.full(8, 1.05), 0.0]
-    r, _ = _run(monkeypatch, costs, {"baseline": np.r_[np.ones(8), 9.0], "baseline + slip_sinkage": cand})
+    # a large gain carried by one slope: the paired test (15 of 16 slopes worse) refuses it
+    cand = np.r_[np.full(15, 1.05), 0.0]
+    r, _ = _run(monkeypatch, costs, {"baseline": np.r_[np.ones(15), 9.0], "baseline + slip_sinkage": cand})
     t = r.steps[0].trials[0]
     assert t.verdict.gain > 0.1 and t.verdict.p_value >= 0.01 and not t.accepted and "b" in t.verdict.failed
 
@@ -205,7 +241,7 @@ def test_reference_is_the_nested_refit_when_it_is_better(monkeypatch):
     # reaches 90: Lambda = 18 ln(90 / 68.9) = 4.8, p 0.03: the gain was the optimizer's
     costs = {("baseline", "all", ""): 100.0, ("baseline", "all", "nested"): 90.0, ("baseline", "lower", ""): 50.0,
              ("baseline + slip_sinkage", "all", ""): _cost_for(6.7), ("baseline + slip_sinkage", "lower", ""): 40.0}
-    r, stand = _run(monkeypatch, costs, {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5)})
+    r, stand = _run(monkeypatch, costs, {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, 0.5)})
     t = r.steps[0].trials[0]
     assert ("baseline", "all", "nested") in stand.calls
     assert t.reference_label == "refit from the candidate's optimum" and not t.accepted
@@ -217,8 +253,8 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
              ("baseline + slip_sinkage", "all", ""): _cost_for(30.0),
              ("baseline + grousers", "all", ""): _cost_for(30.0),
              ("baseline + slip_sinkage + grousers", "all", ""): _cost_for(2.0, _cost_for(30.0))}
-    losses = {"baseline": np.ones(9), "baseline + slip_sinkage": np.full(9, 0.5),
-              "baseline + grousers": np.full(9, 0.7), "baseline + slip_sinkage + grousers": np.full(9, 0.45)}
+    losses = {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, 0.5),
+              "baseline + grousers": np.full(16, 0.7), "baseline + slip_sinkage + grousers": np.full(16, 0.45)}
     r, _ = _run(monkeypatch, costs, losses, candidates=("grousers", "slip_sinkage"), max_effects=2)
     assert [s.added for s in r.steps] == ["slip_sinkage", None]
     assert [t.effect for t in r.steps[1].trials] == ["grousers"] and not r.steps[1].trials[0].accepted
