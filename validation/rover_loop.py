@@ -8,8 +8,10 @@ Baseline
     :data:`BASELINE_SOBOL` Sobol starts; ``n_agree`` reported). Residuals are slip errors in units of
     :data:`SLIP_SCALE` (the rule's tests are ratios: the scale cancels). A file with the mean wheel sinkage at each
     slope adds the channel ``sinkage`` (and k_phi to the fitted baseline, which sets the sinkage's level); its
-    scale is SLIP_SCALE times the ratio of the measured channels' standard deviations, so that each channel
-    weighs by its spread (the single-wheel loop's convention), and the likelihood ratio carries one residual
+    scale is SLIP_SCALE times the ratio of the two channels' noise, each estimated from the data alone by the
+    difference-based estimator of Gasser, Sroka & Jennen-Steinmetz (1986) (:func:`noise_estimate`), so that the
+    fit weighs each channel by its noise (weighted least squares), whatever the model; the likelihood ratio carries
+    one residual
     variance per channel (the scales cancel in it).
 
 Held-out scheme: K-fold over the slopes, interleaved (default), or the upper half predicted from the lower
@@ -69,7 +71,8 @@ from validation.multistart import FitJob, fit_many, starts_for
 from validation.parallel import make_executor
 from validation.rover_loop_model import EFFECTS, RoverSlipModel
 
-__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "FOLDS", "SCHEMES", "held_out_folds", "HeldOut", "RoverTrial", "RoverStep",
+__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "FOLDS", "SCHEMES", "held_out_folds",
+           "noise_estimate", "HeldOut", "RoverTrial", "RoverStep",
            "RoverLoopResult", "RoverLoopSetup", "min_held_out", "rover_loop_setup", "run_rover_loop"]
 
 #: slip unit of the normalised residuals
@@ -248,17 +251,48 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
                           baseline_sobol, candidate_sobol)
 
 
+def noise_estimate(x, y) -> float:
+    r"""Standard deviation of the noise of ``y`` (sorted by ``x``, distinct x) from the data alone, by the
+    difference-based estimator of Gasser, Sroka & Jennen-Steinmetz (1986, Biometrika 73, 625-633, Eqs. 2-3):
+    each interior point against the line through its neighbours,
+
+    .. math:: \tilde e_i = a_i y_{i-1} + b_i y_{i+1} - y_i, \quad a_i = \frac{x_{i+1} - x_i}{x_{i+1} - x_{i-1}},
+              \quad b_i = 1 - a_i, \qquad
+              \hat\sigma^2 = \frac{1}{n - 2} \sum_i \frac{\tilde e_i^2}{a_i^2 + b_i^2 + 1}
+
+    (unbiased for a curve that is linear between neighbours; the curvature adds a bias of order h^4 y''^2).
+
+    Examples
+    --------
+    >>> x = np.linspace(0.0, 1.0, 400)
+    >>> y = 0.3 * x + 0.01 * np.random.default_rng(0).standard_normal(400)
+    >>> round(noise_estimate(x, y), 3), noise_estimate(x, 0.3 * x) < 1e-15
+    (0.01, True)
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    a = (x[2:] - x[1:-1]) / (x[2:] - x[:-2])
+    b = 1.0 - a
+    # e_i = a_i y_(i-1) + b_i y_(i+1) - y_i
+    e = a * y[:-2] + b * y[2:] - y[1:-1]
+    # sigma^2 = mean of e_i^2 / (a_i^2 + b_i^2 + 1)
+    return float(math.sqrt(np.mean(e ** 2 / (a ** 2 + b ** 2 + 1.0))))
+
+
 def _channels(source, cols):
-    """(channels, scales): slip alone, or slip and sinkage when at least MIN_TRAIN slopes carry a sinkage."""
+    """(channels, scales): slip alone, or slip and sinkage when at least MIN_TRAIN slopes carry a sinkage; the
+    sinkage's unit is SLIP_SCALE times the ratio of the channels' noise estimates (module docstring)."""
     if "sinkage" not in cols or np.count_nonzero(np.isfinite(cols["sinkage"])) < MIN_TRAIN:
         cols.pop("sinkage", None)
         return (CHANNEL,), {CHANNEL: SLIP_SCALE}
-    z, s = cols["sinkage"][np.isfinite(cols["sinkage"])], cols[CHANNEL]
-    if not (np.std(z) > 0.0 and np.std(s) > 0.0):
-        raise ValueError(f"{source}: the sinkage (std {np.std(z):.3g} m) and the slip (std {np.std(s):.3g}) must "
-                         "vary over the slopes to weigh them")
-    # sigma_z = sigma_s std(z) / std(s): each channel weighs by its spread
-    return (CHANNEL, "sinkage"), {CHANNEL: SLIP_SCALE, "sinkage": SLIP_SCALE * float(np.std(z) / np.std(s))}
+    ok = np.isfinite(cols["sinkage"])
+    sigma_z = noise_estimate(cols["slope"][ok], cols["sinkage"][ok])
+    sigma_s = noise_estimate(cols["slope"], cols[CHANNEL])
+    if not (sigma_z > 0.0 and sigma_s > 0.0):
+        raise ValueError(f"{source}: the noise of the sinkage ({sigma_z:.3g} m) and of the slip ({sigma_s:.3g}) "
+                         "estimated from the data must be > 0 to weigh the two channels (a channel on a straight "
+                         "line carries no noise to weigh it by); leave the sinkage column out")
+    # sigma_z' = sigma_s' sigma_z / sigma_s: each channel weighs by its noise
+    return (CHANNEL, "sinkage"), {CHANNEL: SLIP_SCALE, "sinkage": SLIP_SCALE * sigma_z / sigma_s}
 
 
 def _check_split(data, scheme, folds, alpha):
