@@ -287,7 +287,8 @@ def _channels(source, cols):
     ok = np.isfinite(cols["sinkage"])
     sigma_z = noise_estimate(cols["slope"][ok], cols["sinkage"][ok])
     sigma_s = noise_estimate(cols["slope"], cols[CHANNEL])
-    if not (sigma_z > 0.0 and sigma_s > 0.0):
+    # zero to round-off (1e-9 of the channel's size): the channel lies on a straight line
+    if not (sigma_z > 1e-9 * np.max(np.abs(cols["sinkage"][ok])) and sigma_s > 1e-9 * np.max(np.abs(cols[CHANNEL]))):
         raise ValueError(f"{source}: the noise of the sinkage ({sigma_z:.3g} m) and of the slip ({sigma_s:.3g}) "
                          "estimated from the data must be > 0 to weigh the two channels (a channel on a straight "
                          "line carries no noise to weigh it by); leave the sinkage column out")

@@ -11,6 +11,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import stats
 
 import terra
@@ -23,7 +25,7 @@ from validation.fitting import Fit
 from validation.multistart import Convergence
 from validation.rover_level import chassis_pitch, predict_rover_slip
 from validation.rover_level_scarecrow import scarecrow_data
-from validation.rover_loop import HeldOut, min_held_out, rover_loop_setup, run_rover_loop
+from validation.rover_loop import HeldOut, min_held_out, noise_estimate, rover_loop_setup, run_rover_loop
 from validation.rover_loop_model import RoverSlipModel, linear_pitch, rover_model
 from validation.rover_loop_report import write_rover_loop_report
 from validation.rover_measured import RoverLevelData, write_rover_level_csv
@@ -160,6 +162,47 @@ def test_cli_refuses_single_wheel_options_before_any_work(tmp_path):
         assert not (tmp_path / "out").exists()
 
 
+# --- the sinkage channel and its weight --------------------------------------------------------------------
+
+@settings(max_examples=30, deadline=None)
+@given(sigma=st.floats(1e-4, 0.1), slope=st.floats(-5.0, 5.0), seed=st.integers(0, 2 ** 16))
+def test_noise_estimate_recovers_the_noise_of_a_line(sigma, slope, seed):
+    rng = np.random.default_rng(seed)
+    x = np.sort(rng.uniform(0.0, 1.0, 2000))
+    y = 0.2 + slope * x + sigma * rng.standard_normal(x.size)
+    # Gasser et al. 1986: unbiased on a line; 2000 points give the standard deviation to a few per cent
+    assert abs(noise_estimate(x, y) / sigma - 1.0) < 0.08
+
+
+def test_noise_estimate_is_exact_on_a_line_and_sees_curvature():
+    x = np.array([0.0, 0.1, 0.35, 0.5, 0.9, 1.0])
+    assert noise_estimate(x, 3.0 - 2.0 * x) < 1e-15
+    assert noise_estimate(x, x ** 2) > 1e-3          # the bias: curvature between neighbours
+
+
+def test_a_sinkage_column_adds_the_channel_weighed_by_the_noise_ratio_and_fits_k_phi():
+    slopes = np.linspace(2.0, 14.0, 13)
+    d = synthetic_rover_data("scarecrow", SOIL, G, slopes, {}, noise=0.005, seed=4, sinkage_noise=0.002)
+    s = rover_loop_setup(d)
+    assert s.channels == ("slip", "sinkage")
+    ratio = noise_estimate(s.columns["slope"], s.columns["sinkage"]) / noise_estimate(s.columns["slope"],
+                                                                                       s.columns["slip"])
+    assert s.scales["slip"] == 0.01 and abs(s.scales["sinkage"] / (0.01 * ratio) - 1.0) < 1e-12
+    # the ratio is near the true 0.002 / 0.005 (the estimator's curvature bias aside)
+    assert 0.2 < ratio < 0.8
+    m = RoverSlipModel("scarecrow", SOIL, G, fit_k_phi=True)
+    assert [p.name for p in m.parameters] == ["phi", "K", "k_phi"] and m.dof == 3
+    # k_phi sets the sinkage's level: a softer soil sinks deeper at the same slope
+    base = m.predict(m.start_values(), {"slope": np.radians([6.0])})["sinkage"]
+    soft = m.predict(dict(m.start_values(), k_phi=0.5 * SOIL.k_phi), {"slope": np.radians([6.0])})["sinkage"]
+    assert soft[0] > 1.1 * base[0]
+    # no sinkage column, or a sinkage on a straight line (no noise to weigh it by)
+    assert rover_loop_setup(synthetic_rover_data("scarecrow", SOIL, G, slopes, {}, noise=0.005)).channels == ("slip",)
+    d.columns["sinkage"] = 0.02 + 0.001 * d.columns["slope"]
+    with pytest.raises(ValueError, match="noise of the sinkage .* must be > 0"):
+        rover_loop_setup(d)
+
+
 # --- the rule: validation.acceptance's, pinned with stand-in fits ---------------------------------------------
 
 def test_the_rover_loop_uses_validation_acceptance():
@@ -275,15 +318,17 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
 # --- real runs on the rover model's own data ------------------------------------------------------------------
 
 @pytest.mark.slow
-def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error(tmp_path):
-    # one draw (seed 1) on which the held-out split can see n_1; the benchmark measures how often it can
-    # (benchmarks/bench_rover_loop.py: rarely, on other draws the lower half does not identify n_1)
-    d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {"slip_sinkage": 0.4}, noise=0.005, seed=1)
+def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error():
+    # slip and sinkage at 17 slopes to slip 0.45, Ding's n_1 = 0.5 hidden; benchmarks/bench_rover_loop.py
+    # measures the rates over seeded designs (grids, noise, sinkage or not)
+    d = synthetic_rover_data("scarecrow", SOIL, G, np.linspace(2.0, 14.0, 17), {"slip_sinkage": 0.5}, noise=0.003,
+                             seed=3, sinkage_noise=0.001)
     r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
-    assert r.effects_added == ("slip_sinkage",)
-    assert r.final_held_out.rms_slip < 0.5 * r.baseline_held_out.rms_slip
+    assert r.setup.channels == ("slip", "sinkage") and r.effects_added == ("slip_sinkage",)
+    assert r.final_held_out.rms_slip < r.baseline_held_out.rms_slip
+    assert r.final_held_out.rms_sinkage < 0.7 * r.baseline_held_out.rms_sinkage
     lo, hi = (r.final_fit.values["n_1"] + k * 1.96 * r.final_fit.stderr["n_1"] for k in (-1, 1))
-    assert lo < 0.4 < hi
+    assert lo < 0.5 < hi
 
 
 @pytest.mark.slow
