@@ -319,11 +319,11 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
 
 @pytest.mark.slow
 def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error():
-    # slip and sinkage at 17 slopes to slip 0.45, Ding's n_1 = 0.5 hidden; benchmarks/bench_rover_loop.py
-    # measures the rates over seeded designs (grids, noise, sinkage or not)
-    d = synthetic_rover_data("scarecrow", SOIL, G, np.linspace(2.0, 14.0, 17), {"slip_sinkage": 0.5}, noise=0.003,
+    # slip and sinkage at 13 slopes to slip 0.45, Ding's n_1 = 0.5 hidden, 3 folds (the default 5 cost twice the
+    # fits); benchmarks/bench_rover_loop.py measures the rates over seeded designs (grids, noise, sinkage or not)
+    d = synthetic_rover_data("scarecrow", SOIL, G, np.linspace(2.0, 14.0, 13), {"slip_sinkage": 0.5}, noise=0.003,
                              seed=3, sinkage_noise=0.001)
-    r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0)
+    r = run_rover_loop(d, max_effects=1, candidates=("slip_sinkage",), baseline_sobol=0, candidate_sobol=0, folds=3)
     assert r.setup.channels == ("slip", "sinkage") and r.effects_added == ("slip_sinkage",)
     assert r.final_held_out.rms_slip < r.baseline_held_out.rms_slip
     assert r.final_held_out.rms_sinkage < 0.7 * r.baseline_held_out.rms_sinkage
@@ -334,8 +334,10 @@ def test_hidden_slip_sinkage_is_named_and_cuts_the_held_out_error():
 @pytest.mark.slow
 def test_data_from_the_baseline_get_no_effect():
     d = synthetic_rover_data("scarecrow", SOIL, G, SLOPES_DEG, {}, noise=0.005, seed=2)
-    r = run_rover_loop(d, max_effects=1, candidates=("grousers",), baseline_sobol=0, candidate_sobol=0)
+    r = run_rover_loop(d, max_effects=1, candidates=("grousers",), baseline_sobol=0, candidate_sobol=0, folds=3)
     assert r.effects_added == () and r.steps[0].trials[0].effect == "grousers"
+    # held out, the baseline predicts each interior slope at the noise (14 draws of sigma = 0.005)
+    assert 0.5 * 0.005 < r.baseline_held_out.rms_slip < 2.0 * 0.005
     # the baseline recovers the soil, and its residual is the noise (RMS over 14 draws of sigma = 0.005)
     assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02
     assert abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
