@@ -268,6 +268,7 @@ def loop_figure(result, curves: Curves, path=None) -> str:
                 ax.set_ylim(0.0, 1.05)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
+    fig.tight_layout()
     if path is not None:
         fig.savefig(path, dpi=90)
     rms = f"RMS slip {result.baseline_held_out.rms_slip:.4f} baseline, {result.final_held_out.rms_slip:.4f} final"
