@@ -85,14 +85,7 @@ def quaternion_rates(e: np.ndarray, w: np.ndarray, k_norm: float = 1.0) -> np.nd
     """
     e0, e1, e2, e3 = e
     wx, wy, wz = w
-    c = k_norm * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3))
-    # Euler-parameter kinematic equation (Schaub & Junkins 2003, Eq. 3.104) plus normalisation term
-    return np.array([
-        0.5 * (-e1 * wx - e2 * wy - e3 * wz) + c * e0,
-        0.5 * (e0 * wx - e3 * wy + e2 * wz) + c * e1,
-        0.5 * (e3 * wx + e0 * wy - e1 * wz) + c * e2,
-        0.5 * (-e2 * wx + e1 * wy + e0 * wz) + c * e3,
-    ])
+    return _euler_parameter_rate(e0, e1, e2, e3, wx, wy, wz, k_norm)
 
 
 def quaternion_rate(e, w, k_norm: float = 1.0) -> np.ndarray:
@@ -109,6 +102,12 @@ def quaternion_rate(e, w, k_norm: float = 1.0) -> np.ndarray:
     """
     e0, e1, e2, e3 = e.tolist() if isinstance(e, np.ndarray) else e
     wx, wy, wz = w.tolist() if isinstance(w, np.ndarray) else w
+    return _euler_parameter_rate(e0, e1, e2, e3, wx, wy, wz, k_norm)
+
+
+def _euler_parameter_rate(e0, e1, e2, e3, wx, wy, wz, k_norm):
+    """The rate of :func:`quaternion_rate` from its components (floats, or arrays for
+    :func:`quaternion_rates`)."""
     c = k_norm * (1.0 - (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3))
     # Euler-parameter kinematic equation (Schaub & Junkins 2003, Eq. 3.104) plus normalisation term
     return np.array([
