@@ -1,67 +1,136 @@
-"""Benchmark of the rover loop on synthetic data from the rover model itself (plain script, tens of minutes):
+"""Benchmark of the rover loop on synthetic data from the rover model itself (plain script, an hour or more):
 
-    python benchmarks/bench_rover_loop.py [--seeds 3] [--noise 0.005,0.01] [--max-wall S] [--log FILE]
-                                          [--from-log FILE] [--scarecrow]
+    python benchmarks/bench_rover_loop.py [--seeds 4] [--first-seed 0] [--hidden none,slip_sinkage,multipass]
+                                          [--max-wall S] [--log FILE] [--from-log FILE] [--scarecrow]
 
-Cases: hidden effect (none, slip-sinkage n_1 = 0.4, multipass, grousers h_g = 20 mm) x noise (standard deviation
-of the slip) x seed; each seed its own slope grid (14-16 slopes between 2 and 17 deg) and noise draw; Scarecrow
-at 1 g on dry sand with phi 0.55 rad, K 20 mm. The loop runs with the tests' cheap budget (declared start only,
-no Sobol starts for the candidates, at most one effect) over the candidates grousers, slip_sinkage, multipass
-(the slope dependences cost one quasi-static solve per slope: they are run on the Scarecrow file, --scarecrow).
+Every case draws its own design from its seed (:func:`design`): the true soil (phi 0.50-0.60 rad, K 12-30 mm),
+11-17 slopes from 1-4 deg up to the slope at which the true model's slip reaches 0.40-0.65, a regular or a
+random grid, slip noise 0.003-0.01, and the mean wheel sinkage with 1 or 2 mm of noise or no sinkage column at
+all. Hidden effects: none (baseline data), slip-sinkage n_1 drawn in [0.3, 0.6], multipass (the ruts of the
+wheels ahead followed); Scarecrow at 1 g. The loop runs with its default held-out scheme (5-fold over the
+interior slopes) and a cheap budget (declared start only, no Sobol starts for the candidates, at most one
+effect) over the candidates grousers, slip_sinkage, multipass (the slope dependences cost one quasi-static solve
+per slope: they are run on the Scarecrow file, --scarecrow).
+
+Visibility: the noise-free version of the same data is fitted with the baseline, and the likelihood ratio that
+its residual alone would give against the noise, sum_c n_c ln(1 + r_c^2 / sigma_c^2) (r_c the noise-free
+baseline's RMS residual of channel c), is recorded; a case whose expected ratio is below the chi2_1 critical value
+at the rule's alpha (6.63 at 0.01) is one no rule can see (the effect is absorbed by phi, K and k_phi within the
+noise). Detection rates are given over all cases and over the visible ones.
+
 Recorded per case: the effect named (detection: the hidden one; baseline data: none), a spurious effect (any
-other), held-out RMS slip before/after, runtime. Each finished case is appended to ``--log`` (JSON lines).
-``--scarecrow`` also runs the full loop (every candidate, the default budget) on the shipped Scarecrow file and
-prints its runtime against the cheap-budget loop on the same file (the ratio is what counts on a shared machine).
+other), held-out RMS slip (and sinkage) before/after, runtime. Each finished case is appended to ``--log``
+(JSON lines).
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import statistics
 import time
 
 import numpy as np
+from scipy import stats
 
 import terra
+from validation.multistart import FitJob, fit_many, starts_for
 from validation.rover_level_scarecrow import scarecrow_data
-from validation.rover_loop import run_rover_loop
+from validation.rover_loop import BUDGET, rover_loop_setup, run_rover_loop
+from validation.rover_loop_model import RoverSlipModel
 from validation.rover_synthetic import synthetic_rover_data
 
-HIDDEN = {"none": {}, "slip_sinkage": {"slip_sinkage": 0.4}, "multipass": {"multipass": 1.0},
-          "grousers": {"grousers": 0.02}}
 CANDIDATES = ("grousers", "slip_sinkage", "multipass")
-GRIDS = (np.arange(2.0, 16.0), np.arange(3.0, 17.0), np.linspace(2.0, 17.0, 16))
-SOIL = terra.soils.get("dry_sand").replace(phi=0.55, K=0.02)
+HIDDEN = ("none", "slip_sinkage", "multipass")
+ALPHA = 0.01
+#: chi2_1 critical value at ALPHA: an expected likelihood ratio below it is invisible to any rule
+VISIBLE = float(stats.chi2.isf(ALPHA, 1))
 
 
-def run_case(hidden: str, noise: float, seed: int) -> dict:
+def design(seed: int, hidden: str) -> dict:
+    """The seeded design of one case (module docstring)."""
+    rng = np.random.default_rng(7000 + seed)
+    soil = terra.soils.get("dry_sand").replace(phi=float(rng.uniform(0.50, 0.60)), K=float(rng.uniform(0.012, 0.03)))
+    effects = {"none": {}, "slip_sinkage": {"slip_sinkage": round(float(rng.uniform(0.3, 0.6)), 3)},
+               "multipass": {"multipass": 1.0}}[hidden]
+    n = int(rng.choice([11, 13, 15, 17]))
+    lo, target = float(rng.uniform(1.0, 4.0)), float(rng.uniform(0.40, 0.65))
+    noise = float(rng.choice([0.003, 0.005, 0.01]))
+    sinkage_noise = [None, 0.001, 0.002][int(rng.integers(3))]
+    regular = bool(rng.integers(2))
+    # the slope at which the true model's slip reaches the target, on a 0.25 deg grid
+    truth = RoverSlipModel("scarecrow", soil, 9.81, tuple(effects))
+    values = dict(truth.start_values(), **({"n_1": effects["slip_sinkage"]} if "slip_sinkage" in effects else {}))
+    fine = np.arange(lo + 3.0, 30.0, 0.25)
+    slip = truth.predict(values, {"slope": np.radians(fine)})["slip"]
+    hi = float(fine[max(int(np.searchsorted(slip, target)) - 1, 0)])
+    grid = np.linspace(lo, hi, n)
+    while not regular and (grid.size < n or np.min(np.diff(grid)) < 0.2 or np.allclose(grid, np.linspace(lo, hi, n))):
+        # random interior slopes between the ends, at least 0.2 deg apart (redrawn until they are)
+        grid = np.r_[lo, np.sort(rng.uniform(lo, hi, n - 2)), hi]
+    return {"soil": soil, "effects": effects, "slopes_deg": grid, "noise": noise, "sinkage_noise": sinkage_noise,
+            "regular": regular, "seed": seed}
+
+
+def _data(d, noise=True):
+    return synthetic_rover_data("scarecrow", d["soil"], 9.81, d["slopes_deg"], d["effects"],
+                                noise=d["noise"] if noise else 0.0, seed=100 + d["seed"],
+                                sinkage_noise=None if d["sinkage_noise"] is None else
+                                (d["sinkage_noise"] if noise else 0.0))
+
+
+def expected_lr(d) -> float:
+    """sum_c n_c ln(1 + r_c^2 / sigma_c^2) of the noise-free data's baseline fit (module docstring)."""
+    if not d["effects"]:
+        return 0.0
+    setup = rover_loop_setup(_data(d, noise=False), alpha=ALPHA, max_effects=0)
+    base = RoverSlipModel("scarecrow", setup.soil, 9.81, fit_k_phi="sinkage" in setup.channels)
+    fit = fit_many([FitJob(base, setup.columns, setup.channels, setup.scales,
+                           starts_for(base, n_space=0, declared=True), BUDGET)])[0]
+    sigma = {"slip": d["noise"], "sinkage": d["sinkage_noise"]}
+    lam = 0.0
+    for c in setup.channels:
+        n_c = fit.channel_rows[c]
+        r2 = setup.scales[c] ** 2 * fit.channel_cost[c] / n_c
+        # n_c ln(1 + r_c^2 / sigma_c^2)
+        lam += n_c * math.log(1.0 + r2 / sigma[c] ** 2)
+    return lam
+
+
+def run_case(hidden: str, seed: int) -> dict:
     """One loop on one synthetic data set; its record."""
-    d = synthetic_rover_data("scarecrow", SOIL, 9.81, GRIDS[seed % len(GRIDS)], HIDDEN[hidden], noise=noise,
-                             seed=100 + seed)
+    d = design(seed, hidden)
     t0 = time.perf_counter()
-    r = run_rover_loop(d, max_effects=1, candidates=CANDIDATES, baseline_sobol=0, candidate_sobol=0)
+    lam = expected_lr(d)
+    r = run_rover_loop(_data(d), alpha=ALPHA, max_effects=1, candidates=CANDIDATES, baseline_sobol=0,
+                       candidate_sobol=0)
     named = list(r.effects_added)
     want = [] if hidden == "none" else [hidden]
-    return {"hidden": hidden, "noise": noise, "seed": seed, "named": named, "detected": named == want,
+    return {"hidden": hidden, "seed": seed, "effects": d["effects"], "n": int(d["slopes_deg"].size),
+            "slopes_deg": [round(float(d["slopes_deg"][0]), 2), round(float(d["slopes_deg"][-1]), 2)],
+            "noise": d["noise"], "sinkage_noise": d["sinkage_noise"], "regular": d["regular"],
+            "phi": d["soil"].phi, "K": d["soil"].K, "expected_lr": lam,
+            "visible": hidden == "none" or lam >= VISIBLE, "named": named, "detected": named == want,
             "spurious": any(e not in want for e in named), "rms_before": r.baseline_held_out.rms_slip,
-            "rms_after": r.final_held_out.rms_slip, "runtime_s": time.perf_counter() - t0,
+            "rms_after": r.final_held_out.rms_slip, "sinkage_rms_before": r.baseline_held_out.rms_sinkage,
+            "sinkage_rms_after": r.final_held_out.rms_sinkage, "runtime_s": time.perf_counter() - t0,
             "verdicts": {t.effect: t.reason for t in r.steps[0].trials} if r.steps else {}}
 
 
 def table(records) -> str:
-    """Markdown table: per hidden effect and noise, detection and spurious rates, RMS, runtime."""
-    rows = ["| hidden effect | noise | cases | named right | spurious | held-out RMS slip before -> after (median) "
-            "| runtime [s] (median) |", "|---|---|---|---|---|---|---|"]
+    """Markdown table: per hidden effect, detection (all, visible) and spurious counts, RMS, runtime."""
+    rows = ["| hidden effect | cases | named right | named right, visible cases | spurious | held-out RMS slip "
+            "before -> after (median) | runtime [s] (median) |", "|---|---|---|---|---|---|---|"]
     for h in HIDDEN:
-        for noise in sorted({r["noise"] for r in records}):
-            rs = [r for r in records if r["hidden"] == h and r["noise"] == noise]
-            if not rs:
-                continue
-            rows.append(f"| {h} | {noise:g} | {len(rs)} | {sum(r['detected'] for r in rs)} / {len(rs)} | "
-                        f"{sum(r['spurious'] for r in rs)} / {len(rs)} | "
-                        f"{statistics.median(r['rms_before'] for r in rs):.4f} -> "
-                        f"{statistics.median(r['rms_after'] for r in rs):.4f} | "
-                        f"{statistics.median(r['runtime_s'] for r in rs):.0f} |")
+        rs = [r for r in records if r["hidden"] == h]
+        if not rs:
+            continue
+        vis = [r for r in rs if r["visible"]]
+        rows.append(f"| {h} | {len(rs)} | {sum(r['detected'] for r in rs)} / {len(rs)} | "
+                    f"{sum(r['detected'] for r in vis)} / {len(vis)} | {sum(r['spurious'] for r in rs)} / {len(rs)} | "
+                    f"{statistics.median(r['rms_before'] for r in rs):.4f} -> "
+                    f"{statistics.median(r['rms_after'] for r in rs):.4f} | "
+                    f"{statistics.median(r['runtime_s'] for r in rs):.0f} |")
     return "\n".join(rows)
 
 
@@ -82,8 +151,9 @@ def scarecrow_timing() -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--noise", default="0.005,0.01")
+    ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--first-seed", type=int, default=0)
+    ap.add_argument("--hidden", default=",".join(HIDDEN))
     ap.add_argument("--max-wall", type=float, default=None, help="stop starting cases after this many seconds")
     ap.add_argument("--log", default=None, help="append each finished case (JSON lines)")
     ap.add_argument("--from-log", default=None, help="print the table of a log, run nothing")
@@ -93,19 +163,17 @@ def main() -> None:
         with open(args.from_log, encoding="utf-8") as fh:
             print(table([json.loads(line) for line in fh if line.strip()]))
         return
-    noises = [float(x) for x in args.noise.split(",")]
     t0, records = time.perf_counter(), []
-    for seed in range(args.seeds):
-        for noise in noises:
-            for h in HIDDEN:
-                if args.max_wall is not None and time.perf_counter() - t0 > args.max_wall:
-                    break
-                rec = run_case(h, noise, seed)
-                records.append(rec)
-                print(json.dumps(rec), flush=True)
-                if args.log:
-                    with open(args.log, "a", encoding="utf-8") as fh:
-                        fh.write(json.dumps(rec) + "\n")
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        for h in args.hidden.split(","):
+            if args.max_wall is not None and time.perf_counter() - t0 > args.max_wall:
+                break
+            rec = run_case(h, seed)
+            records.append(rec)
+            print(json.dumps(rec), flush=True)
+            if args.log:
+                with open(args.log, "a", encoding="utf-8") as fh:
+                    fh.write(json.dumps(rec) + "\n")
     print(table(records))
     if args.scarecrow:
         scarecrow_timing()
