@@ -350,7 +350,8 @@ class HeldOut:
         """E, the mean squared normalised held-out error over every channel's cells."""
         return float(np.mean(np.concatenate(list(self.losses.values()))))
 
-    def _rms(self, channel):
+    def rms(self, channel):
+        """RMS held-out error of ``channel`` in its unit (slip 1, sinkage m), or None if it is not a channel."""
         if channel not in self.losses:
             return None
         return float(self.scales[channel] * math.sqrt(np.mean(self.losses[channel])))
@@ -358,12 +359,12 @@ class HeldOut:
     @property
     def rms_slip(self) -> float:
         """RMS held-out slip error [-]."""
-        return self._rms(CHANNEL)
+        return self.rms(CHANNEL)
 
     @property
     def rms_sinkage(self):
         """RMS held-out sinkage error [m], or None without a sinkage channel."""
-        return self._rms("sinkage")
+        return self.rms("sinkage")
 
     @property
     def channel_loss(self) -> dict:

@@ -101,7 +101,7 @@ def _fit_record(model, fit, ho, scales):
     conv = fit.convergence.as_dict() if fit.convergence is not None else None
     held = {"score": ho.score, "fold_values": [dict(f.values) for f in ho.fits]}
     for c in ho.predicted:
-        held.update({f"rms_{c}": ho._rms(c), f"predicted_{c}": ho.predicted[c]})
+        held.update({f"rms_{c}": ho.rms(c), f"predicted_{c}": ho.predicted[c]})
     return {"model": model.name, "effects": list(model.effects), "values": dict(fit.values),
             "stderr": {p.name: fit.stderr.get(p.name) for p in model.parameters},
             "interval95": {p.name: interval95(fit, p.name) for p in model.parameters},
