@@ -198,6 +198,8 @@ def test_a_sinkage_column_adds_the_channel_weighed_by_the_noise_ratio_and_fits_k
     assert soft[0] > 1.1 * base[0]
     # no sinkage column, or a sinkage on a straight line (no noise to weigh it by)
     assert rover_loop_setup(synthetic_rover_data("scarecrow", SOIL, G, slopes, {}, noise=0.005)).channels == ("slip",)
+    with pytest.raises(ValueError, match=r"sinkage_noise = 0.1 m must lie in \[0, 0.05\] m"):
+        synthetic_rover_data("scarecrow", SOIL, G, slopes, {}, noise=0.005, sinkage_noise=0.1)
     d.columns["sinkage"] = 0.02 + 0.001 * d.columns["slope"]
     with pytest.raises(ValueError, match="noise of the sinkage .* must be > 0"):
         rover_loop_setup(d)
