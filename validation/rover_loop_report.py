@@ -15,6 +15,7 @@ import numpy as np
 
 from rovers import strict_json
 from validation import html as H
+from validation.acceptance import delta_aic
 from validation.rover_loop import SLIP_SCALE
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
 
@@ -113,7 +114,7 @@ def _trial_record(t):
     v = t.verdict
     return {"effect": t.effect, "stage": t.stage, "accepted": t.accepted, "values": dict(t.fit.values),
             "stderr": dict(t.fit.stderr), "reference": t.reference_label,
-            "likelihood_ratio": t.lr.as_dict(), "delta_aic": -t.lr.statistic + 2.0 * t.lr.dof,
+            "likelihood_ratio": t.lr.as_dict(), "delta_aic": delta_aic(t.lr),
             "held_out_gain": None if v is None else v.gain, "wilcoxon_p": None if v is None else v.p_value,
             "held_out_rms_slip": None if t.held_out is None else t.held_out.rms_slip,
             "reference_held_out_rms_slip": None if t.reference_held_out is None else t.reference_held_out.rms_slip,
@@ -211,7 +212,7 @@ def candidates_rows(result) -> list:
             verdict = "accepted" + (" (added)" if st.added == t.effect else "") if t.accepted else t.reason
             rows.append([k, t.effect, value, None if t.verdict is None else t.verdict.gain,
                          None if t.verdict is None else t.verdict.p_value, t.lr.p_value,
-                         -t.lr.statistic + 2.0 * t.lr.dof, verdict])
+                         delta_aic(t.lr), verdict])
     return rows
 
 
