@@ -34,6 +34,7 @@ import numpy as np
 from scipy import stats
 
 import terra
+from validation.acceptance import sign_flip_p, wilcoxon_p
 from validation.multistart import FitJob, fit_many, starts_for
 from validation.rover_level_scarecrow import scarecrow_data
 from validation.rover_loop import BUDGET, rover_loop_setup, run_rover_loop
@@ -97,13 +98,21 @@ def expected_lr(d) -> float:
     return lam
 
 
-def run_case(hidden: str, seed: int) -> dict:
+def paired_ps(trial, channels) -> dict | None:
+    """Both paired tests' p of a held-out trial (None when not held out), whichever the rule used."""
+    if trial.held_out is None:
+        return None
+    return {"sign_flip": sign_flip_p(trial.reference_held_out, trial.held_out, channels),
+            "wilcoxon": wilcoxon_p(trial.reference_held_out, trial.held_out, channels)}
+
+
+def run_case(hidden: str, seed: int, paired_test: str = "sign_flip") -> dict:
     """One loop on one synthetic data set; its record."""
     d = design(seed, hidden)
     t0 = time.perf_counter()
     lam = expected_lr(d)
     r = run_rover_loop(_data(d), alpha=ALPHA, max_effects=1, candidates=CANDIDATES, baseline_sobol=0,
-                       candidate_sobol=0)
+                       candidate_sobol=0, paired_test=paired_test)
     named = list(r.effects_added)
     want = [] if hidden == "none" else [hidden]
     return {"hidden": hidden, "seed": seed, "effects": d["effects"], "n": int(d["slopes_deg"].size),
@@ -114,7 +123,9 @@ def run_case(hidden: str, seed: int) -> dict:
             "spurious": any(e not in want for e in named), "rms_before": r.baseline_held_out.rms_slip,
             "rms_after": r.final_held_out.rms_slip, "sinkage_rms_before": r.baseline_held_out.rms_sinkage,
             "sinkage_rms_after": r.final_held_out.rms_sinkage, "runtime_s": time.perf_counter() - t0,
-            "verdicts": {t.effect: t.reason for t in r.steps[0].trials} if r.steps else {}}
+            "paired_test": paired_test,
+            "verdicts": {t.effect: t.reason for t in r.steps[0].trials} if r.steps else {},
+            "paired_p": {t.effect: paired_ps(t, list(r.setup.channels)) for t in r.steps[0].trials} if r.steps else {}}
 
 
 def table(records) -> str:
@@ -158,6 +169,8 @@ def main() -> None:
     ap.add_argument("--log", default=None, help="append each finished case (JSON lines)")
     ap.add_argument("--from-log", default=None, help="print the table of a log, run nothing")
     ap.add_argument("--scarecrow", action="store_true", help="also time the full loop on the Scarecrow file")
+    ap.add_argument("--paired-test", default="sign_flip", choices=("sign_flip", "wilcoxon"),
+                    help="criterion (b)'s test (default the rover loop's sign_flip)")
     args = ap.parse_args()
     if args.from_log:
         with open(args.from_log, encoding="utf-8") as fh:
@@ -168,7 +181,7 @@ def main() -> None:
         for h in args.hidden.split(","):
             if args.max_wall is not None and time.perf_counter() - t0 > args.max_wall:
                 break
-            rec = run_case(h, seed)
+            rec = run_case(h, seed, args.paired_test)
             records.append(rec)
             print(json.dumps(rec), flush=True)
             if args.log:

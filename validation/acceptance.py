@@ -7,8 +7,10 @@ all four criteria hold:
 
 (a) **held-out gain**: the held-out score E drops by at least ``min_gain`` (10 %),
     :math:`(E_{ref} - E_{cand}) / E_{ref} \ge` ``min_gain`` (over the cells at least one of the two predicts);
-(b) **paired held-out test**: a one-sided Wilcoxon signed-rank test of the per-point held-out losses on the
-    channels the effect acts on gives p < ``alpha`` (0.01);
+(b) **paired held-out test**: a one-sided paired test of the per-point held-out losses on the channels the
+    effect acts on gives p < ``alpha`` (0.01): the Wilcoxon signed-rank test (``paired_test="wilcoxon"``, the
+    single-wheel loop's, 24-60 points) or the exact sign-flip (Fisher-Pitman) permutation test of the loss drops
+    (``paired_test="sign_flip"``, the rover loop's, 7-15 held-out slopes; :func:`sign_flip_p`);
 (c) **AIC** of the full-data fits drops, :math:`\Delta AIC = -\Lambda + 2q < 0`;
 (d) **likelihood ratio**: the effect's own parameters are significant, p(chi^2_q >= Lambda) < ``alpha``, with
 
@@ -43,6 +45,14 @@ ALPHA = 0.01
 MIN_GAIN = 0.10
 #: Delta AIC must be below this, criterion (c)
 MAX_DELTA_AIC = 0.0
+#: the paired held-out tests of criterion (b)
+PAIRED_TESTS = ("wilcoxon", "sign_flip")
+#: the sign-flip test enumerates every sign pattern up to this many points (2^20 sums), draws them above
+SIGN_FLIP_EXACT = 20
+#: sign patterns drawn (seeded) above SIGN_FLIP_EXACT points
+SIGN_FLIP_DRAWS = 2 ** 16
+#: the names of the tests in verdicts and reports
+TEST_NAMES = {"wilcoxon": "Wilcoxon", "sign_flip": "sign-flip"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,17 +67,29 @@ class AcceptanceRule:
     Traceback (most recent call last):
     ...
     ValueError: alpha = 1.5 must be in (0, 1)
+    >>> AcceptanceRule(paired_test="t")
+    Traceback (most recent call last):
+    ...
+    ValueError: paired_test = 't' must be one of wilcoxon, sign_flip
     """
 
     alpha: float = ALPHA
     min_gain: float = MIN_GAIN
     max_delta_aic: float = MAX_DELTA_AIC
+    paired_test: str = "wilcoxon"
 
     def __post_init__(self):
         if not 0.0 < self.alpha < 1.0:
             raise ValueError(f"alpha = {self.alpha} must be in (0, 1)")
         if not 0.0 <= self.min_gain < 1.0:
             raise ValueError(f"min_gain = {self.min_gain} must be in [0, 1)")
+        if self.paired_test not in PAIRED_TESTS:
+            raise ValueError(f"paired_test = {self.paired_test!r} must be one of {', '.join(PAIRED_TESTS)}")
+
+    @property
+    def test_name(self) -> str:
+        """The paired test's name in verdicts ("Wilcoxon" or "sign-flip")."""
+        return TEST_NAMES[self.paired_test]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,6 +176,17 @@ def held_out_gain(reference, candidate) -> float:
     return float((e_ref - e_cand) / e_ref) if e_ref > 0 else 0.0
 
 
+def loss_drops(reference, candidate, channels) -> np.ndarray:
+    """Per-point drops d_i of the held-out loss, reference minus candidate, summed over ``channels`` (the
+    channels the effect acts on that the candidate predicts; all channels' point losses if none)."""
+    acts_on = [c for c in channels if c in candidate.channel_loss]
+    if acts_on:
+        d = sum(reference.channel_loss[c] - candidate.channel_loss[c] for c in acts_on)
+    else:
+        d = reference.point_loss - candidate.point_loss
+    return np.asarray(d, dtype=float)
+
+
 def wilcoxon_p(reference, candidate, channels) -> float:
     """One-sided Wilcoxon signed-rank p of the paired per-point held-out losses on ``channels`` (loss drops).
 
@@ -165,15 +198,68 @@ def wilcoxon_p(reference, candidate, channels) -> float:
     >>> wilcoxon_p(ref, better, ["a"]) < 1e-4, wilcoxon_p(ref, ref, ["a"])
     (True, 1.0)
     """
-    acts_on = [c for c in channels if c in candidate.channel_loss]
-    if acts_on:
-        d = sum(reference.channel_loss[c] - candidate.channel_loss[c] for c in acts_on)
-    else:
-        d = reference.point_loss - candidate.point_loss
-    d = np.asarray(d, dtype=float)
+    d = loss_drops(reference, candidate, channels)
     if np.allclose(d, 0.0) or not np.all(np.isfinite(d)):
         return 1.0
     return float(stats.wilcoxon(d, alternative="greater", zero_method="zsplit").pvalue)
+
+
+def sign_flip_distribution(d) -> np.ndarray:
+    r"""Every sum :math:`\sum_i s_i |d_i|` over the :math:`2^n` sign patterns :math:`s \in \{-1, 1\}^n` (the
+    exact null distribution of the sign-flip test, built one point at a time: n doublings)."""
+    sums = np.zeros(1)
+    for a in np.abs(np.asarray(d, dtype=float)):
+        sums = np.concatenate((sums + a, sums - a))
+    return sums
+
+
+def sign_flip_p(reference, candidate, channels) -> float:
+    r"""One-sided sign-flip (Fisher-Pitman) permutation p of the paired held-out loss drops d_i on ``channels``.
+
+    Under the null (the candidate predicts no better than its reference) each paired drop is as likely to have
+    either sign, so the observed total drop :math:`T = \sum_i d_i` is compared with the totals of every sign
+    pattern of the observed magnitudes (Fisher 1935, *The Design of Experiments* §21; Pitman 1937, J. R. Stat.
+    Soc. Suppl. 4, 119-130):
+
+    .. math:: p = \frac{\#\{s \in \{-1, 1\}^n : \sum_i s_i |d_i| \ge T\}}{2^n}
+
+    exact for n <= :data:`SIGN_FLIP_EXACT`; above it :data:`SIGN_FLIP_DRAWS` patterns drawn with a fixed seed,
+    :math:`p = (1 + \#\{\ge T\}) / (1 + N)` (Phipson & Smyth 2010, Stat. Appl. Genet. Mol. Biol. 9, 39).
+    Unlike Wilcoxon's ranks it weighs each point by the size of its drop: with the 7-15 held-out slopes of a rover
+    test, one slope where a candidate is worse by a trifle costs Wilcoxon's p the ranks above it (n = 9: p < 0.01
+    needs a negative rank sum of 2 or less), whatever the gain elsewhere, while a gain carried by k slopes alone
+    still gives :math:`p \gtrsim 2^{-k}`. The smallest p is :math:`2^{-n}`, as for Wilcoxon.
+
+    Examples
+    --------
+    >>> import types
+    >>> ref = types.SimpleNamespace(channel_loss={"a": np.full(9, 4.0)}, point_loss=None)
+    >>> cand = types.SimpleNamespace(channel_loss={"a": np.r_[np.full(8, 1.0), 4.5]}, point_loss=None)
+    >>> sign_flip_p(ref, cand, ["a"]) == 2 / 2 ** 9      # the observed pattern and the one flipping the 0.5
+    True
+    >>> float(sign_flip_p(ref, ref, ["a"]))
+    1.0
+    """
+    d = loss_drops(reference, candidate, channels)
+    if np.allclose(d, 0.0) or not np.all(np.isfinite(d)):
+        return 1.0
+    total = float(np.sum(d))
+    # a sum equal to T up to rounding counts as reaching it
+    tol = 1e-12 * float(np.sum(np.abs(d)))
+    if d.size <= SIGN_FLIP_EXACT:
+        sums = sign_flip_distribution(d)
+        # p = #{sum_i s_i |d_i| >= T} / 2^n
+        return float(np.count_nonzero(sums >= total - tol) / sums.size)
+    signs = np.random.default_rng(20100).choice([-1.0, 1.0], size=(SIGN_FLIP_DRAWS, d.size))
+    hits = np.count_nonzero(signs @ np.abs(d) >= total - tol)
+    # p = (1 + #{>= T}) / (1 + N)
+    return float((1 + hits) / (1 + SIGN_FLIP_DRAWS))
+
+
+def paired_p(rule, reference, candidate, channels) -> float:
+    """Criterion (b)'s p by the rule's paired test."""
+    test = sign_flip_p if rule.paired_test == "sign_flip" else wilcoxon_p
+    return test(reference, candidate, channels)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -187,7 +273,7 @@ class Verdict:
     reason : str
         The verdict with every number it rests on.
     gain, p_value : float or None
-        Held-out gain (a) and Wilcoxon p (b); None when not cross-validated.
+        Held-out gain (a) and the paired test's p (b); None when not cross-validated.
     delta_aic : float
         (c).
     lr : LikelihoodRatio
@@ -243,15 +329,15 @@ def judge(rule: AcceptanceRule, reference, candidate, lr: LikelihoodRatio, chann
     (True, (), 0.5)
     """
     gain = held_out_gain(reference, candidate)
-    p = wilcoxon_p(reference, candidate, channels)
+    p = paired_p(rule, reference, candidate, channels)
     daic = delta_aic(lr)
     failed = list(judge_full_fit(rule, lr))
     if not gain >= rule.min_gain:
         failed.insert(0, "a")
     if not p < rule.alpha:
         failed.insert(1 if "a" in failed else 0, "b")
-    numbers = (f"held-out score {reference.score:.4g} -> {candidate.score:.4g} ({-100 * gain:+.1f} %), Wilcoxon "
-               f"p = {p:.2g}, likelihood ratio {lr.statistic:.3g} (chi2_{lr.dof} p = {lr.p_value:.2g}), "
+    numbers = (f"held-out score {reference.score:.4g} -> {candidate.score:.4g} ({-100 * gain:+.1f} %), "
+               f"{rule.test_name} p = {p:.2g}, likelihood ratio {lr.statistic:.3g} (chi2_{lr.dof} p = {lr.p_value:.2g}), "
                f"Delta AIC = {daic:.1f}")
     return Verdict(accepted=not failed, reason=describe(failed, rule) + numbers, gain=gain, p_value=p,
                    delta_aic=daic, lr=lr, failed=tuple(failed))
@@ -266,7 +352,7 @@ def describe(failed, rule: AcceptanceRule) -> str:
     ('accepted: ', 'rejected: (a) gain below 10 %, (d) its parameters not significant (LR p >= 0.01); ')
     """
     words = {"a": f"(a) gain below {100 * rule.min_gain:.0f} %",
-             "b": f"(b) not significant point by point (Wilcoxon p >= {rule.alpha})",
+             "b": f"(b) not significant point by point ({rule.test_name} p >= {rule.alpha})",
              "c": "(c) AIC does not drop",
              "d": f"(d) its parameters not significant (LR p >= {rule.alpha})"}
     if not failed:

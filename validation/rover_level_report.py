@@ -201,14 +201,14 @@ def _loop(ctx, say):
                     for p in r.final.parameters if p.name not in ("phi", "K")} for e in r.effects_added}
     data = {"effects_added": list(r.effects_added), "accepted": accepted, "budget": dict(REPORT_BUDGET),
             "held_out_rms_slip": {"baseline": r.baseline_held_out.rms_slip, "final": r.final_held_out.rms_slip},
-            "held_out_scheme": r.setup.description,
+            "held_out_scheme": r.setup.description, "paired_test": r.setup.rule.paired_test,
             "rms_slip_all": {"baseline": rms_all(r.baseline_fit, "slip", r.setup.scales),
                              "final": rms_all(f, "slip", r.setup.scales)},
             "final_values": dict(f.values), "final_interval95": {p.name: interval95(f, p.name)
                                                                  for p in r.final.parameters},
             "baseline_n_agree": r.baseline_fit.convergence.n_agree,
             "baseline_n_starts": r.baseline_fit.convergence.n_starts,
-            "candidates": [dict(zip(("step", "candidate", "fitted", "held_out_gain", "wilcoxon_p", "lr_p",
+            "candidates": [dict(zip(("step", "candidate", "fitted", "held_out_gain", "paired_p", "lr_p",
                                      "delta_aic", "verdict"), row)) for row in candidates_rows(r)],
             "runtime_s": r.runtime_s}
     added = ", ".join(r.effects_added) or "none"

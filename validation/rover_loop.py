@@ -26,8 +26,8 @@ Held-out scheme: K-fold over the slopes, interleaved (default), or the upper hal
     lower half, slips below 0.2, leaves n_1 or the rut's gain unidentified). ``held_out="upper_half"``: the
     lower ``n // 2`` slopes fitted, the upper ones predicted, a test of extrapolation up the slope, kept as an
     option. The held-out score E is the mean squared normalised error over the held-out slopes; their per-slope
-    losses feed the Wilcoxon test, so at least :func:`min_held_out` slopes must be held out (a one-sided
-    signed-rank test of n pairs cannot reach p < 2^-n).
+    losses feed the paired test (b), so at least :func:`min_held_out` slopes must be held out (a one-sided
+    sign-flip or signed-rank test of n pairs cannot reach p < 2^-n).
 
 Candidates and acceptance
     Every effect of :data:`validation.rover_loop_model.EFFECTS` not yet in the model (grousers h_g, slip-sinkage
@@ -39,7 +39,11 @@ Candidates and acceptance
     likelihood-ratio p < alpha) screens it on these full-data fits; then the candidate and its reference are
     fitted on each training set (the reference, fold by fold, the better of the current model's fold fit and its
     refit from the candidate's fold optimum) and :func:`validation.acceptance.judge` applies the whole rule
-    (held-out gain >= min_gain, Wilcoxon p < alpha). Greedy: the accepted candidate with the largest held-out
+    (held-out gain >= min_gain, the paired test's p < alpha). Criterion (b)'s paired test is the exact sign-flip
+    test of the per-slope loss drops (:func:`validation.acceptance.sign_flip_p`, ``paired_test="sign_flip"``, the
+    default here; the single-wheel loop's Wilcoxon test with ``paired_test="wilcoxon"``): on the 7-15 held-out
+    slopes of a rover test Wilcoxon's ranks let one slope where the candidate is worse by a trifle veto any gain
+    (docs/rover_level.md: 6 of 12 hidden effects missed that way, gains 24-97 %). Greedy: the accepted candidate with the largest held-out
     gain is added, the rest tried again, up to ``max_effects``.
 
 Symbol table
@@ -96,7 +100,8 @@ MIN_TRAIN = 4
 
 
 def min_held_out(alpha: float) -> int:
-    """Fewest held-out slopes with which a one-sided Wilcoxon test can reach p < alpha (p >= 2^-n).
+    """Fewest held-out slopes with which a one-sided paired test (sign-flip or Wilcoxon) can reach p < alpha
+    (p >= 2^-n).
 
     Examples
     --------
@@ -200,7 +205,8 @@ class RoverLoopSetup:
 
 def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1,
                      max_effects: int = 2, candidates=tuple(EFFECTS), baseline_sobol: int = BASELINE_SOBOL,
-                     candidate_sobol: int = 1, held_out: str = "kfold", folds: int = FOLDS) -> RoverLoopSetup:
+                     candidate_sobol: int = 1, held_out: str = "kfold", folds: int = FOLDS,
+                     paired_test: str = "sign_flip") -> RoverLoopSetup:
     """Check rover-level ``data`` (:class:`validation.rover_measured.RoverLevelData`) and the options, before any
     work; ValueError naming the quantity, its value and what is allowed.
 
@@ -218,7 +224,7 @@ def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gai
     ...
     ValueError: ...: the rover loop needs slip against slope ('slope_deg' and 'slip' columns); this file is sinkage_vs_slip
     """
-    rule = AcceptanceRule(alpha=alpha, min_gain=min_gain)
+    rule = AcceptanceRule(alpha=alpha, min_gain=min_gain, paired_test=paired_test)
     if isinstance(max_effects, bool) or not isinstance(max_effects, int) or max_effects < 0:
         raise ValueError(f"max_effects = {max_effects!r} must be a whole number >= 0")
     for name, value in (("baseline_sobol", baseline_sobol), ("candidate_sobol", candidate_sobol)):
@@ -309,7 +315,7 @@ def _check_split(data, scheme, folds, alpha):
         what = "the upper half held out"
     if held < need or train < MIN_TRAIN or held < len(held_out_folds(n, scheme, folds)):
         raise ValueError(f"{data.source}: {n} slopes are too few for {what}: at least {need} slopes must be held out "
-                         f"(a Wilcoxon test of fewer cannot reach p < alpha = {alpha}) and every training set must "
+                         f"(a paired test of fewer cannot reach p < alpha = {alpha}) and every training set must "
                          f"hold at least {MIN_TRAIN}; give at least {fewest} slopes")
 
 
@@ -593,7 +599,7 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
 def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1, max_effects: int = 2,
                    workers: int | None = 1, progress=None, candidates=tuple(EFFECTS),
                    baseline_sobol: int = BASELINE_SOBOL, candidate_sobol: int = 1, held_out: str = "kfold",
-                   folds: int = FOLDS) -> RoverLoopResult:
+                   folds: int = FOLDS, paired_test: str = "sign_flip") -> RoverLoopResult:
     """The rover loop on ``data`` (:class:`validation.rover_measured.RoverLevelData`, slip against slope).
 
     Parameters
@@ -613,6 +619,8 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
         ``"kfold"`` (default) or ``"upper_half"`` (module docstring).
     folds : int
         K of the K-fold scheme.
+    paired_test : str
+        Criterion (b)'s test: ``"sign_flip"`` (default) or ``"wilcoxon"`` (:class:`validation.acceptance.AcceptanceRule`).
     workers : int or None
         Processes for the independent fits (1: in-line; None: min(2, cores)).
     progress : callable(str), optional
@@ -628,7 +636,7 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
     """
     t0 = time.perf_counter()
     setup = rover_loop_setup(data, soil, alpha, min_gain, max_effects, candidates, baseline_sobol, candidate_sobol,
-                             held_out, folds)
+                             held_out, folds, paired_test)
     say = progress or (lambda m: None)
     executor = make_executor(workers)
     try:

@@ -115,7 +115,7 @@ def _trial_record(t):
     return {"effect": t.effect, "stage": t.stage, "accepted": t.accepted, "values": dict(t.fit.values),
             "stderr": dict(t.fit.stderr), "reference": t.reference_label,
             "likelihood_ratio": t.lr.as_dict(), "delta_aic": delta_aic(t.lr),
-            "held_out_gain": None if v is None else v.gain, "wilcoxon_p": None if v is None else v.p_value,
+            "held_out_gain": None if v is None else v.gain, "paired_p": None if v is None else v.p_value,
             "held_out_rms_slip": None if t.held_out is None else t.held_out.rms_slip,
             "reference_held_out_rms_slip": None if t.reference_held_out is None else t.reference_held_out.rms_slip,
             **({} if t.fit.channel_rows.get("sinkage") is None else {
@@ -140,7 +140,7 @@ def _reasons(doc, found, path="", out=None):
     elif doc is None:
         leaf = path.rsplit(".", 1)[-1]
         parent = path.rsplit(".", 2)[-2] if path.count(".") >= 1 else ""
-        if leaf in ("held_out_gain", "wilcoxon_p", "held_out_rms_slip", "reference_held_out_rms_slip",
+        if leaf in ("held_out_gain", "paired_p", "held_out_rms_slip", "reference_held_out_rms_slip",
                     "held_out_rms_sinkage", "reference_held_out_rms_sinkage"):
             out[path] = "not held out: the candidate failed (c) or (d) on the full-data fits"
         elif parent in ("stderr", "interval95"):
@@ -174,7 +174,8 @@ def rover_loop_document(result, curves: Curves) -> dict:
         "n_slopes": int(s.columns["slip"].size), "held_out_slopes_deg": deg(s.columns["slope"][s.held]),
         "folds_held_out_slopes_deg": [deg(s.columns["slope"][f]) for f in s.folds],
         "data": {"slope_deg": deg(s.columns["slope"]), **{c: s.columns[c] for c in s.channels}},
-        "rule": {"alpha": s.rule.alpha, "min_gain": s.rule.min_gain, "max_delta_aic": s.rule.max_delta_aic},
+        "rule": {"alpha": s.rule.alpha, "min_gain": s.rule.min_gain, "max_delta_aic": s.rule.max_delta_aic,
+                 "paired_test": s.rule.paired_test},
         "settings": {"slip_scale": SLIP_SCALE, "baseline_sobol": s.baseline_sobol,
                      "candidate_sobol": s.candidate_sobol, "candidates": list(s.candidates),
                      "max_effects": s.max_effects, "pitch_steps": PITCH_STEPS,
@@ -197,7 +198,7 @@ def _p(x):
 
 
 def candidates_rows(result) -> list:
-    """Rows (step, effect, fitted value, held-out gain, Wilcoxon p, LR p, Delta AIC, verdict) of every trial.
+    """Rows (step, effect, fitted value, held-out gain, paired test p (b), LR p, Delta AIC, verdict) of every trial.
 
     Examples
     --------
@@ -224,10 +225,11 @@ def candidates_table(result) -> str:
     >>> candidates_table(r).startswith("<table")                              # doctest: +SKIP
     True
     """
-    return H.table(["step", "candidate", "fitted", "held-out gain", "Wilcoxon p", "LR p", "Delta AIC", "verdict"],
-                   candidates_rows(result),
-                   f"Candidates, one parameter each (multipass a switch). Rule: gain >= {result.setup.rule.min_gain} "
-                   f"and Wilcoxon p < {result.setup.rule.alpha} on the held-out slopes ({result.setup.description}), LR p < "
+    rule = result.setup.rule
+    return H.table(["step", "candidate", "fitted", "held-out gain", f"{rule.test_name} p", "LR p", "Delta AIC",
+                    "verdict"], candidates_rows(result),
+                   f"Candidates, one parameter each (multipass a switch). Rule: gain >= {rule.min_gain} "
+                   f"and {rule.test_name} p < {rule.alpha} (paired, per slope) on the held-out slopes ({result.setup.description}), LR p < "
                    f"{result.setup.rule.alpha} and Delta AIC < 0 on the full-data fits; empty cells: not held out.")
 
 

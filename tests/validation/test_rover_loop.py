@@ -314,7 +314,7 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert doc["steps"][1]["trials"][0]["held_out_gain"] is None
     assert "not held out" in doc["null_reasons"]["steps[1].trials[0].held_out_gain"]
     html = open(paths["report.html"], encoding="utf-8").read()
-    assert "<img" in html and "slip_sinkage" in html and "Wilcoxon p" in html
+    assert "<img" in html and "slip_sinkage" in html and "sign-flip p" in html
 
 
 # --- real runs on the rover model's own data ------------------------------------------------------------------
