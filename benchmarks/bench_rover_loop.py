@@ -103,7 +103,10 @@ def paired_ps(trial, channels) -> dict | None:
     if trial.held_out is None:
         return None
     return {"sign_flip": sign_flip_p(trial.reference_held_out, trial.held_out, channels),
-            "wilcoxon": wilcoxon_p(trial.reference_held_out, trial.held_out, channels)}
+            "wilcoxon": wilcoxon_p(trial.reference_held_out, trial.held_out, channels),
+            # the per-slope losses themselves, for other paired tests run on the log
+            "reference_losses": {c: trial.reference_held_out.losses[c].tolist() for c in channels},
+            "losses": {c: trial.held_out.losses[c].tolist() for c in channels}}
 
 
 def run_case(hidden: str, seed: int, paired_test: str = "sign_flip") -> dict:

@@ -127,3 +127,89 @@ def test_score_test_finds_a_missing_slope_and_ignores_what_the_model_absorbs():
     r2 = (rc @ xc) ** 2 / ((xc @ xc) * (rc @ rc))
     assert lm.statistic == pytest.approx(50 * r2 * (rc @ rc) / (r @ r), rel=1e-9)
     assert score_test(noise + 0.3, A, -np.ones((50, 1)), [50]).statistic < 1e-9
+
+
+# --- the sign-flip test of criterion (b) (the rover loop's) ---------------------------------------------------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from validation import acceptance  # noqa: E402
+from validation.acceptance import sign_flip_p  # noqa: E402
+
+
+def _pair(drops):
+    """A reference and a candidate whose per-point loss drops are ``drops``."""
+    drops = np.asarray(drops, dtype=float)
+    ref, cand = np.full(drops.size, 25.0), 25.0 - drops
+    return _cv(float(ref.mean()), ref), _cv(float(cand.mean()), cand)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-5.0, 5.0, allow_nan=False), min_size=1, max_size=10))
+def test_sign_flip_p_is_the_share_of_sign_patterns_reaching_the_observed_drop(drops):
+    import itertools
+
+    ref, cand = _pair(drops)
+    d = ref.channel_loss["sinkage"] - cand.channel_loss["sinkage"]   # the drops as the rule sees them
+    if np.allclose(d, 0.0):
+        assert sign_flip_p(ref, cand, ["sinkage"]) == 1.0
+        return
+    total, tol = d.sum(), 1e-9 * np.abs(d).sum()
+    # independent: every sign pattern, one by one
+    hits = sum(np.dot(s, np.abs(d)) >= total - tol for s in itertools.product((-1.0, 1.0), repeat=d.size))
+    assert sign_flip_p(ref, cand, ["sinkage"]) == pytest.approx(hits / 2 ** d.size, abs=1e-12)
+
+
+def test_sign_flip_p_drawn_above_the_exact_size_agrees_with_the_exact_distribution(monkeypatch):
+    rng = np.random.default_rng(5)
+    drops = rng.normal(0.4, 1.0, 21)
+    ref, cand = _pair(drops)
+    exact = sign_flip_p(ref, cand, ["sinkage"])                       # 21 <= 2^21 sums: exact at 21 if allowed
+    monkeypatch.setattr(acceptance, "SIGN_FLIP_EXACT", 21)
+    exact = sign_flip_p(ref, cand, ["sinkage"])
+    monkeypatch.setattr(acceptance, "SIGN_FLIP_EXACT", 20)
+    drawn = sign_flip_p(ref, cand, ["sinkage"])
+    n = acceptance.SIGN_FLIP_DRAWS
+    assert 0.01 < exact < 0.5
+    assert abs(drawn - exact) < 4 * np.sqrt(exact * (1 - exact) / n) + 1 / n
+
+
+def test_sign_flip_p_under_the_null_is_uniform_at_most():
+    # symmetric drops (no candidate is better): P(p <= 0.05) <= 0.05 (an exact, discrete test)
+    rng = np.random.default_rng(8)
+    p = np.array([sign_flip_p(*_pair(rng.normal(0.0, 1.0, 9)), ["sinkage"]) for _ in range(1500)])
+    assert 0.03 < np.mean(p <= 0.05) <= 0.055
+    assert 0.005 <= np.mean(p <= 0.01) <= 0.016
+
+
+def test_alpha_of_the_sign_flip_test_is_pinned_on_both_sides():
+    p = sign_flip_p(REF, BETTER, ["sinkage"])
+    assert 0 < p < 1e-3
+    lr = LikelihoodRatio(statistic=100.0, dof=1, p_value=1e-20)
+    assert judge(AcceptanceRule(alpha=p * 1.001, paired_test="sign_flip"), REF, BETTER, lr, ["sinkage"]).accepted
+    v = judge(AcceptanceRule(alpha=p * 0.999, paired_test="sign_flip"), REF, BETTER, lr, ["sinkage"])
+    assert not v.accepted and v.failed == ("b",) and "sign-flip p" in v.reason
+
+
+def test_nine_slopes_one_worse_by_a_trifle_pass_the_sign_flip_test_not_wilcoxon():
+    # five held-out slopes gain 8-40, three gain about 1, one loses 1.5 (rank 4 of 9): Wilcoxon counts the negative
+    # rank sum 4, p = 7 / 512; the sign patterns reaching the observed total drop are the observed one, the one
+    # flipping the loss, and the three flipping the loss with one of the small gains (each pair of small gains
+    # outweighs the loss): p = 5 / 512
+    ref, cand = _pair([40.0, 25.0, 18.0, 12.0, 8.0, 1.0, 1.2, 1.4, -1.5])
+    assert wilcoxon_p(ref, cand, ["sinkage"]) == pytest.approx(7 / 512)
+    assert sign_flip_p(ref, cand, ["sinkage"]) == pytest.approx(5 / 512)
+    lr = LikelihoodRatio(statistic=100.0, dof=1, p_value=1e-20)
+    assert wilcoxon_p(ref, cand, ["sinkage"]) > 0.01
+    assert sign_flip_p(ref, cand, ["sinkage"]) < 0.01
+    assert not judge(AcceptanceRule(), ref, cand, lr, ["sinkage"]).accepted
+    assert judge(AcceptanceRule(paired_test="sign_flip"), ref, cand, lr, ["sinkage"]).accepted
+
+
+def test_a_gain_carried_by_two_slopes_fails_the_sign_flip_test():
+    # two slopes gain a lot, seven are noise of either sign: the gain is the two slopes', not the model's
+    ref, cand = _pair([20.0, 15.0, 0.3, -0.2, 0.1, -0.4, 0.2, -0.1, 0.05])
+    assert held_out_gain(ref, cand) > AcceptanceRule().min_gain           # (a) holds: 15.5 %
+    assert sign_flip_p(ref, cand, ["sinkage"]) > 0.1                  # about 2^-2 times the noise part's share
+    v = judge(AcceptanceRule(paired_test="sign_flip"), ref, cand, STRONG_LR, ["sinkage"])
+    assert not v.accepted and v.failed == ("b",)

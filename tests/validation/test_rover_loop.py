@@ -8,6 +8,7 @@ import contextlib
 import io
 import json
 import math
+import types
 
 import numpy as np
 import pytest
@@ -21,6 +22,7 @@ import validation.rover_loop as rover_loop
 import validation.rover_loop_report as rover_loop_report
 from rovers.cli import main
 from rovers.quasi_static import QuasiStaticOptions, QuasiStaticRover
+from validation.acceptance import sign_flip_p
 from validation.fitting import Fit
 from validation.multistart import Convergence
 from validation.rover_level import chassis_pitch, predict_rover_slip
@@ -108,11 +110,16 @@ def test_one_pitch_step_is_close_to_the_converged_pitch():
 # --- the split and the refusals -------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("alpha", [0.01, 0.05, 0.2])
-def test_min_held_out_is_the_wilcoxon_floor(alpha):
+def test_min_held_out_is_the_floor_of_both_paired_tests(alpha):
     n = min_held_out(alpha)
     # scipy's exact one-sided signed-rank p of n pairs all improved is 2^-n: below alpha at n, not at n - 1
     assert stats.wilcoxon(np.arange(1.0, n + 1), alternative="greater").pvalue < alpha
     assert stats.wilcoxon(np.arange(1.0, n), alternative="greater").pvalue >= alpha
+    # the sign-flip test's too: only the observed pattern of n improvements reaches their total
+    for k, below in ((n, True), (n - 1, False)):
+        ref = types.SimpleNamespace(channel_loss={"slip": np.full(k, 9.0)}, point_loss=None)
+        cand = types.SimpleNamespace(channel_loss={"slip": 9.0 - np.arange(1.0, k + 1)}, point_loss=None)
+        assert (sign_flip_p(ref, cand, ["slip"]) < alpha) is below
 
 
 def test_setup_holds_out_interior_slopes_in_interleaved_folds_and_refuses_too_few():
@@ -136,6 +143,11 @@ def test_setup_holds_out_interior_slopes_in_interleaved_folds_and_refuses_too_fe
         rover_loop_setup(_data(14), held_out="random")
     with pytest.raises(ValueError, match=r"folds = 1 must be a whole number in \[2, 20\]"):
         rover_loop_setup(_data(14), folds=1)
+    # criterion (b) by the sign-flip test unless asked otherwise; an unknown test refused before any fit
+    assert s.rule.paired_test == "sign_flip" and rover_loop_setup(_data(14), paired_test="wilcoxon").rule.paired_test \
+        == "wilcoxon"
+    with pytest.raises(ValueError, match="paired_test = 't' must be one of wilcoxon, sign_flip"):
+        rover_loop_setup(_data(14), paired_test="t")
     with pytest.raises(ValueError, match="rover 'curiosity' is not a shipped rover"):
         rover_loop_setup(_data(14, rover="curiosity"))
     with pytest.raises(ValueError, match="this file is sinkage_vs_slip"):
@@ -271,7 +283,7 @@ def test_held_out_gain_threshold(monkeypatch, ratio, accepted):
     assert abs(t.gain - (1.0 - ratio)) < 1e-12 and t.verdict.p_value < 0.01
 
 
-def test_wilcoxon_threshold(monkeypatch):
+def test_paired_test_refuses_a_gain_carried_by_one_slope(monkeypatch):
     costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
              ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
     # a large gain carried by one slope: the paired test (15 of 16 slopes worse) refuses it
@@ -279,6 +291,23 @@ def test_wilcoxon_threshold(monkeypatch):
     r, _ = _run(monkeypatch, costs, {"baseline": np.r_[np.ones(15), 9.0], "baseline + slip_sinkage": cand})
     t = r.steps[0].trials[0]
     assert t.verdict.gain > 0.1 and t.verdict.p_value >= 0.01 and not t.accepted and "b" in t.verdict.failed
+
+
+@pytest.mark.parametrize("paired_test, accepted", [("sign_flip", True), ("wilcoxon", False)])
+def test_two_slopes_slightly_worse_pass_the_sign_flip_test_not_wilcoxon(monkeypatch, paired_test, accepted):
+    # 14 held-out slopes halve their loss, the two worse by a little more than that are Wilcoxon's top ranks:
+    # sign-flip p = 137 / 2^16 = 0.0021 (the patterns whose flipped drops sum to <= 0), Wilcoxon p = 0.019
+    costs = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+             ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0}
+    cand = np.r_[np.full(14, 0.5), 1.55, 1.6]
+    stand = _Stand(costs, {"baseline": np.ones(16), "baseline + slip_sinkage": cand})
+    monkeypatch.setattr(rover_loop, "fit_many", stand.fit_many)
+    monkeypatch.setattr(rover_loop, "_held_out", stand.held_out)
+    r = run_rover_loop(scarecrow_data()[0], max_effects=1, candidates=("slip_sinkage",), paired_test=paired_test)
+    t = r.steps[0].trials[0]
+    assert t.accepted is accepted and t.verdict.gain > 0.1
+    assert t.verdict.p_value == pytest.approx(137 / 2 ** 16 if accepted else 0.01887, rel=1e-3)
+    assert ("b" in t.verdict.failed) is not accepted
 
 
 def test_reference_is_the_nested_refit_when_it_is_better(monkeypatch):
