@@ -293,9 +293,8 @@ class SixWheelGround:
         qp = np.zeros(system.n_p)
         ps = system.point_state(y_end[:n_q], y_end[n_q:n_q + n_u], qp, qp)
         p0 = system.point_state(y_start[:n_q], y_start[n_q:n_q + n_u], qp, qp).position
-        cells = 0
-        for k in rover.wheel_point:
-            ws = WheelState(ps.position[k], ps.rotation[k], ps.velocity[k], ps.angular_velocity[k])
-            travelled = float(np.linalg.norm(ps.position[k, :2] - p0[k, :2]))
-            cells += self.contact.record_pass(ws, self.terrain, travelled + 2.0 * self.terrain.cell_size)
-        return cells
+        k = list(rover.wheel_point)
+        travelled = np.linalg.norm(ps.position[k, :2] - p0[k, :2], axis=1)
+        # the six ruts in one call (terra's record_passes: one contact geometry and exit shear for the six wheels)
+        return self.contact.record_passes(ps.position[k], ps.rotation[k], ps.velocity[k], ps.angular_velocity[k],
+                                          self.terrain, travelled + 2.0 * self.terrain.cell_size)

@@ -281,26 +281,53 @@ class _SoftSoilBase(GroundContact):
                                self.radius, terrain)
         if float(geo.z[0]) <= 0.0:
             return 0
-        exit_shear = self._exit_shear(geo, state, terrain)
+        exit_shear = self._exit_shear(geo, state, terrain)[0]
         e_x = geo.frame[0, :, 0]
         point = geo.point[0] - geo.z[0] * geo.frame[0, :, 2]       # lowest rim point
         return terrain.record_pass(point, geo.frame[0, :, 2], float(np.arctan2(e_x[1], e_x[0])), self._width(),
                                    length_behind, self._virgin(terrain.soil(point[0], point[1])),
                                    self._unloading(terrain), exit_shear)
 
+    def record_passes(self, positions, rotations, velocities, angular_velocities, terrain, lengths_behind) -> int:
+        """:meth:`record_pass` of k wheels in one call (point states in the canonical order, arrays (k, 3), (k, 3, 3),
+        (k, 3), (k, 3); ``lengths_behind`` (k,) m; steady exit shear): one contact geometry and one exit shear for
+        the k wheels, then each wheel's cells in turn, as k calls of :meth:`record_pass` in that order (test: the
+        same terrain to 1e-12). Returns the number of cells deepened."""
+        if not hasattr(terrain, "record_pass"):
+            return 0
+        geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain)
+        rows = np.flatnonzero(geo.z > 0.0)
+        if not len(rows):
+            return 0
+        if len(rows) < len(geo.z):   # the wheels in the soil only
+            picked = (np.asarray(a, dtype=float)[rows] for a in (positions, rotations, velocities, angular_velocities))
+            geo = contact_geometry(*picked, self.radius, terrain)
+        exit_shear = self._exit_shear(geo, None, terrain)
+        lowest = geo.point - geo.z[:, None] * geo.frame[:, :, 2]       # lowest rim points
+        headings = np.arctan2(geo.frame[:, 1, 0], geo.frame[:, 0, 0])
+        unloading, width, lengths = self._unloading(terrain), self._width(), np.asarray(lengths_behind, dtype=float)
+        cells = 0
+        for n, k in enumerate(rows):
+            virgin = self._virgin(terrain.soil(lowest[n, 0], lowest[n, 1]))
+            cells += terrain.record_pass(lowest[n], geo.frame[n, :, 2], float(headings[n]), width, float(lengths[k]),
+                                         virgin, unloading, exit_shear[n])
+        return cells
+
     def _exit_shear(self, geo, state, terrain):
-        """The shear displacement (world x, y) this wheel's contact leaves at its exit: with the given states, or
-        in steady state (the deflection of the present slip velocities)."""
+        """The shear displacement (world x, y) the contacts of ``geo`` (k wheels) leave at their exit, (k, 2): with
+        the given states (one wheel), or in steady state (the deflection of the present slip velocities)."""
+        k = len(geo.z)
         states = np.asarray(self.initial_state() if state is None else state, dtype=float).reshape(1, -1)
+        states = np.repeat(states, k, axis=0) if k > 1 else states
         if state is None and self.transient_shear:
-            rim = self.radius * geo.omega[0]
-            theta_1 = np.arccos(1.0 - min(max(float(geo.z[0]), 0.0), self.radius) / self.radius)
+            rim = self.radius * geo.omega
+            theta_1 = np.arccos(1.0 - np.minimum(np.maximum(geo.z, 0.0), self.radius) / self.radius)
             # the steady deflection u_bar = L v_s / D (terra.transient_shear)
             D = rim_speed_scale(rim, self.speed_floor)
             L = relaxation_length(theta_1, self.exit_angle, self.radius)
-            states[0, self.state_layout.index("shear_x")] = L / D * (rim - geo.v_x[0])
-            states[0, self.state_layout.index("shear_y")] = L / D * geo.v_y[0]
-        return self._soil_result(geo, states, terrain, exit_shear=True).exit_shear[0]
+            states[:, self.state_layout.index("shear_x")] = L / D * (rim - geo.v_x)
+            states[:, self.state_layout.index("shear_y")] = L / D * geo.v_y
+        return self._soil_result(geo, states, terrain, exit_shear=True).exit_shear
 
     def _unloading(self, terrain):
         """The unloading line the ruts of this model follow (None: the terrain's own)."""

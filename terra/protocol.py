@@ -320,5 +320,11 @@ class GroundContact:
         shear the rut keeps (default: the steady one of the present velocities)."""
         return 0
 
+    def record_passes(self, positions, rotations, velocities, angular_velocities, terrain, lengths_behind) -> int:
+        """:meth:`record_pass` of k wheels (point states (k, 3), (k, 3, 3), (k, 3), (k, 3); ``lengths_behind`` (k,)
+        m), wheel by wheel (a soft-soil contact does it in one batch). Returns the number of cells deepened."""
+        return sum(self.record_pass(WheelState(*row), terrain, float(length))
+                   for *row, length in zip(positions, rotations, velocities, angular_velocities, lengths_behind))
+
     def _forces(self, geo, states, terrain) -> ContactParts:
         raise NotImplementedError
