@@ -109,7 +109,7 @@ def paired_ps(trial, channels) -> dict | None:
             "losses": {c: trial.held_out.losses[c].tolist() for c in channels}}
 
 
-def run_case(hidden: str, seed: int, paired_test: str = "sign_flip") -> dict:
+def run_case(hidden: str, seed: int, paired_test: str = "wilcoxon") -> dict:
     """One loop on one synthetic data set; its record."""
     d = design(seed, hidden)
     t0 = time.perf_counter()
@@ -172,8 +172,8 @@ def main() -> None:
     ap.add_argument("--log", default=None, help="append each finished case (JSON lines)")
     ap.add_argument("--from-log", default=None, help="print the table of a log, run nothing")
     ap.add_argument("--scarecrow", action="store_true", help="also time the full loop on the Scarecrow file")
-    ap.add_argument("--paired-test", default="sign_flip", choices=("sign_flip", "wilcoxon"),
-                    help="criterion (b)'s test (default the rover loop's sign_flip)")
+    ap.add_argument("--paired-test", default="wilcoxon", choices=("wilcoxon", "sign_flip"),
+                    help="criterion (b)'s test (default the rover loop's, Wilcoxon; both p are logged)")
     args = ap.parse_args()
     if args.from_log:
         with open(args.from_log, encoding="utf-8") as fh:
