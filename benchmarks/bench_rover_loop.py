@@ -48,13 +48,15 @@ ALPHA = 0.01
 VISIBLE = float(stats.chi2.isf(ALPHA, 1))
 
 
-def design(seed: int, hidden: str) -> dict:
-    """The seeded design of one case (module docstring)."""
+def design(seed: int, hidden: str, slopes: int | None = None) -> dict:
+    """The seeded design of one case (module docstring); ``slopes`` replaces the drawn number of slopes (the
+    rest of the design unchanged: the same seed's case with more or fewer slopes)."""
     rng = np.random.default_rng(7000 + seed)
     soil = terra.soils.get("dry_sand").replace(phi=float(rng.uniform(0.50, 0.60)), K=float(rng.uniform(0.012, 0.03)))
     effects = {"none": {}, "slip_sinkage": {"slip_sinkage": round(float(rng.uniform(0.3, 0.6)), 3)},
                "multipass": {"multipass": 1.0}}[hidden]
     n = int(rng.choice([11, 13, 15, 17]))
+    n = n if slopes is None else int(slopes)
     lo, target = float(rng.uniform(1.0, 4.0)), float(rng.uniform(0.40, 0.65))
     noise = float(rng.choice([0.003, 0.005, 0.01]))
     sinkage_noise = [None, 0.001, 0.002][int(rng.integers(3))]
@@ -109,9 +111,9 @@ def paired_ps(trial, channels) -> dict | None:
             "losses": {c: trial.held_out.losses[c].tolist() for c in channels}}
 
 
-def run_case(hidden: str, seed: int, paired_test: str = "wilcoxon") -> dict:
+def run_case(hidden: str, seed: int, paired_test: str = "wilcoxon", slopes: int | None = None) -> dict:
     """One loop on one synthetic data set; its record."""
-    d = design(seed, hidden)
+    d = design(seed, hidden, slopes)
     t0 = time.perf_counter()
     lam = expected_lr(d)
     r = run_rover_loop(_data(d), alpha=ALPHA, max_effects=1, candidates=CANDIDATES, baseline_sobol=0,
@@ -172,6 +174,8 @@ def main() -> None:
     ap.add_argument("--log", default=None, help="append each finished case (JSON lines)")
     ap.add_argument("--from-log", default=None, help="print the table of a log, run nothing")
     ap.add_argument("--scarecrow", action="store_true", help="also time the full loop on the Scarecrow file")
+    ap.add_argument("--slopes", type=int, default=None,
+                    help="every case with this many slopes instead of its drawn 11-17 (the rest of its design kept)")
     ap.add_argument("--paired-test", default="wilcoxon", choices=("wilcoxon", "sign_flip"),
                     help="criterion (b)'s test (default the rover loop's, Wilcoxon; both p are logged)")
     args = ap.parse_args()
@@ -184,7 +188,7 @@ def main() -> None:
         for h in args.hidden.split(","):
             if args.max_wall is not None and time.perf_counter() - t0 > args.max_wall:
                 break
-            rec = run_case(h, seed, args.paired_test)
+            rec = run_case(h, seed, args.paired_test, args.slopes)
             records.append(rec)
             print(json.dumps(rec), flush=True)
             if args.log:
