@@ -111,7 +111,7 @@ def paired_ps(trial, channels) -> dict | None:
             "losses": {c: trial.held_out.losses[c].tolist() for c in channels}}
 
 
-def run_case(hidden: str, seed: int, paired_test: str = "wilcoxon", slopes: int | None = None) -> dict:
+def run_case(hidden: str, seed: int, paired_test: str = "sign_flip", slopes: int | None = None) -> dict:
     """One loop on one synthetic data set; its record."""
     d = design(seed, hidden, slopes)
     t0 = time.perf_counter()
@@ -176,8 +176,8 @@ def main() -> None:
     ap.add_argument("--scarecrow", action="store_true", help="also time the full loop on the Scarecrow file")
     ap.add_argument("--slopes", type=int, default=None,
                     help="every case with this many slopes instead of its drawn 11-17 (the rest of its design kept)")
-    ap.add_argument("--paired-test", default="wilcoxon", choices=("wilcoxon", "sign_flip"),
-                    help="criterion (b)'s test (default the rover loop's, Wilcoxon; both p are logged)")
+    ap.add_argument("--paired-test", default="sign_flip", choices=("sign_flip", "wilcoxon"),
+                    help="criterion (b)'s test (default the rover loop's, sign_flip; both p are logged)")
     args = ap.parse_args()
     if args.from_log:
         with open(args.from_log, encoding="utf-8") as fh:

@@ -10,7 +10,7 @@ all four criteria hold:
 (b) **paired held-out test**: a one-sided paired test of the per-point held-out losses on the channels the
     effect acts on gives p < ``alpha`` (0.01): the Wilcoxon signed-rank test (``paired_test="wilcoxon"``, the
     single-wheel loop's, 24-60 points) or the exact sign-flip (Fisher-Pitman) permutation test of the loss drops
-    (``paired_test="sign_flip"``, an option for few points, 7-15 held-out slopes; :func:`sign_flip_p`);
+    (``paired_test="sign_flip"``, the rover loop's, 7-15 held-out slopes; :func:`sign_flip_p`);
 (c) **AIC** of the full-data fits drops, :math:`\Delta AIC = -\Lambda + 2q < 0`;
 (d) **likelihood ratio**: the effect's own parameters are significant, p(chi^2_q >= Lambda) < ``alpha``, with
 

@@ -39,10 +39,12 @@ Candidates and acceptance
     likelihood-ratio p < alpha) screens it on these full-data fits; then the candidate and its reference are
     fitted on each training set (the reference, fold by fold, the better of the current model's fold fit and its
     refit from the candidate's fold optimum) and :func:`validation.acceptance.judge` applies the whole rule
-    (held-out gain >= min_gain, Wilcoxon p < alpha: the single-wheel loop's rule, ``paired_test="wilcoxon"``; the
-    exact sign-flip test of the same per-slope losses, ``paired_test="sign_flip"``, is an option: on 30 held-out
-    trials of synthetic rover data it made the decision Wilcoxon made every time, docs/rover_level.md). Greedy:
-    the accepted candidate with the largest held-out gain is added, the rest tried again, up to ``max_effects``.
+    (held-out gain >= min_gain, the paired test's p < alpha). Criterion (b)'s paired test is the exact sign-flip
+    test of the per-slope loss drops (:func:`validation.acceptance.sign_flip_p`, ``paired_test="sign_flip"``, the
+    default here; the single-wheel loop's Wilcoxon test with ``paired_test="wilcoxon"``): on the 7-15 held-out
+    slopes of a rover test Wilcoxon's ranks let one slope where the candidate is worse by a trifle veto any gain
+    (docs/rover_level.md: 6 of 12 hidden effects missed that way, gains 24-97 %). Greedy: the accepted candidate with the largest held-out
+    gain is added, the rest tried again, up to ``max_effects``.
 
 Symbol table
 ------------
@@ -204,7 +206,7 @@ class RoverLoopSetup:
 def rover_loop_setup(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1,
                      max_effects: int = 2, candidates=tuple(EFFECTS), baseline_sobol: int = BASELINE_SOBOL,
                      candidate_sobol: int = 1, held_out: str = "kfold", folds: int = FOLDS,
-                     paired_test: str = "wilcoxon") -> RoverLoopSetup:
+                     paired_test: str = "sign_flip") -> RoverLoopSetup:
     """Check rover-level ``data`` (:class:`validation.rover_measured.RoverLevelData`) and the options, before any
     work; ValueError naming the quantity, its value and what is allowed.
 
@@ -597,7 +599,7 @@ def _trials(setup, executor, current, current_fit, current_ho, say) -> tuple:
 def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain: float = 0.1, max_effects: int = 2,
                    workers: int | None = 1, progress=None, candidates=tuple(EFFECTS),
                    baseline_sobol: int = BASELINE_SOBOL, candidate_sobol: int = 1, held_out: str = "kfold",
-                   folds: int = FOLDS, paired_test: str = "wilcoxon") -> RoverLoopResult:
+                   folds: int = FOLDS, paired_test: str = "sign_flip") -> RoverLoopResult:
     """The rover loop on ``data`` (:class:`validation.rover_measured.RoverLevelData`, slip against slope).
 
     Parameters
@@ -618,8 +620,7 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
     folds : int
         K of the K-fold scheme.
     paired_test : str
-        Criterion (b)'s test: ``"wilcoxon"`` (default, the single-wheel loop's) or ``"sign_flip"``
-        (:class:`validation.acceptance.AcceptanceRule`).
+        Criterion (b)'s test: ``"sign_flip"`` (default) or ``"wilcoxon"`` (:class:`validation.acceptance.AcceptanceRule`).
     workers : int or None
         Processes for the independent fits (1: in-line; None: min(2, cores)).
     progress : callable(str), optional

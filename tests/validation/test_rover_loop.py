@@ -143,9 +143,9 @@ def test_setup_holds_out_interior_slopes_in_interleaved_folds_and_refuses_too_fe
         rover_loop_setup(_data(14), held_out="random")
     with pytest.raises(ValueError, match=r"folds = 1 must be a whole number in \[2, 20\]"):
         rover_loop_setup(_data(14), folds=1)
-    # criterion (b) by the single-wheel loop's Wilcoxon test unless asked otherwise; an unknown test refused
-    assert s.rule.paired_test == "wilcoxon" and rover_loop_setup(_data(14), paired_test="sign_flip").rule.paired_test \
-        == "sign_flip"
+    # criterion (b) by the sign-flip test unless asked otherwise; an unknown test refused before any fit
+    assert s.rule.paired_test == "sign_flip" and rover_loop_setup(_data(14), paired_test="wilcoxon").rule.paired_test \
+        == "wilcoxon"
     with pytest.raises(ValueError, match="paired_test = 't' must be one of wilcoxon, sign_flip"):
         rover_loop_setup(_data(14), paired_test="t")
     with pytest.raises(ValueError, match="rover 'curiosity' is not a shipped rover"):
@@ -343,7 +343,7 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert doc["steps"][1]["trials"][0]["held_out_gain"] is None
     assert "not held out" in doc["null_reasons"]["steps[1].trials[0].held_out_gain"]
     html = open(paths["report.html"], encoding="utf-8").read()
-    assert "<img" in html and "slip_sinkage" in html and "Wilcoxon p" in html
+    assert "<img" in html and "slip_sinkage" in html and "sign-flip p" in html
 
 
 # --- real runs on the rover model's own data ------------------------------------------------------------------
