@@ -178,7 +178,16 @@ def held_out_gain(reference, candidate) -> float:
 
 def loss_drops(reference, candidate, channels) -> np.ndarray:
     """Per-point drops d_i of the held-out loss, reference minus candidate, summed over ``channels`` (the
-    channels the effect acts on that the candidate predicts; all channels' point losses if none)."""
+    channels the effect acts on that the candidate predicts; all channels' point losses if none).
+
+    Examples
+    --------
+    >>> import types
+    >>> ref = types.SimpleNamespace(channel_loss={"a": np.array([2.0, 1.0])}, point_loss=np.array([3.0, 3.0]))
+    >>> cand = types.SimpleNamespace(channel_loss={"a": np.array([0.5, 1.5])}, point_loss=np.array([1.0, 1.0]))
+    >>> loss_drops(ref, cand, ["a"]).tolist(), loss_drops(ref, cand, ["b"]).tolist()
+    ([1.5, -0.5], [2.0, 2.0])
+    """
     acts_on = [c for c in channels if c in candidate.channel_loss]
     if acts_on:
         d = sum(reference.channel_loss[c] - candidate.channel_loss[c] for c in acts_on)
@@ -206,7 +215,13 @@ def wilcoxon_p(reference, candidate, channels) -> float:
 
 def sign_flip_distribution(d) -> np.ndarray:
     r"""Every sum :math:`\sum_i s_i |d_i|` over the :math:`2^n` sign patterns :math:`s \in \{-1, 1\}^n` (the
-    exact null distribution of the sign-flip test, built one point at a time: n doublings)."""
+    exact null distribution of the sign-flip test, built one point at a time: n doublings).
+
+    Examples
+    --------
+    >>> sorted(sign_flip_distribution([1.0, -2.0]).tolist())
+    [-3.0, -1.0, 1.0, 3.0]
+    """
     sums = np.zeros(1)
     for a in np.abs(np.asarray(d, dtype=float)):
         sums = np.concatenate((sums + a, sums - a))
@@ -257,7 +272,18 @@ def sign_flip_p(reference, candidate, channels) -> float:
 
 
 def paired_p(rule, reference, candidate, channels) -> float:
-    """Criterion (b)'s p by the rule's paired test."""
+    """Criterion (b)'s p by the rule's paired test.
+
+    Examples
+    --------
+    >>> import types
+    >>> ref = types.SimpleNamespace(channel_loss={"a": np.full(9, 4.0)}, point_loss=None)
+    >>> cand = types.SimpleNamespace(channel_loss={"a": np.r_[np.full(8, 1.0), 4.5]}, point_loss=None)
+    >>> paired_p(AcceptanceRule(paired_test="sign_flip"), ref, cand, ["a"]) == 2 / 2 ** 9
+    True
+    >>> paired_p(AcceptanceRule(), ref, cand, ["a"]) == wilcoxon_p(ref, cand, ["a"])
+    True
+    """
     test = sign_flip_p if rule.paired_test == "sign_flip" else wilcoxon_p
     return test(reference, candidate, channels)
 

@@ -42,9 +42,10 @@ Candidates and acceptance
     (held-out gain >= min_gain, the paired test's p < alpha). Criterion (b)'s paired test is the exact sign-flip
     test of the per-slope loss drops (:func:`validation.acceptance.sign_flip_p`, ``paired_test="sign_flip"``, the
     default here; the single-wheel loop's Wilcoxon test with ``paired_test="wilcoxon"``): on the 7-15 held-out
-    slopes of a rover test Wilcoxon's ranks let one slope where the candidate is worse by a trifle veto any gain
-    (docs/rover_level.md: 6 of 12 hidden effects missed that way, gains 24-97 %). Greedy: the accepted candidate with the largest held-out
-    gain is added, the rest tried again, up to ``max_effects``.
+    slopes of a rover test Wilcoxon's ranks decide without the sizes of the drops. Measured on synthetic data
+    (docs/rover_level.md) the two make the same decision in all held-out trials but those of one case, where
+    Wilcoxon names the wrong effect. Greedy: the accepted candidate with the largest held-out gain is added, the
+    rest tried again, up to ``max_effects``.
 
 Symbol table
 ------------
