@@ -76,7 +76,8 @@ from validation.multistart import FitJob, fit_many, starts_for
 from validation.parallel import make_executor
 from validation.rover_loop_model import EFFECTS, RoverSlipModel
 
-__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "FOLDS", "SCHEMES", "held_out_folds",
+__all__ = ["SLIP_SCALE", "BASELINE_SOBOL", "BUDGET", "IMPROVED", "FOLDS", "SCHEMES", "POWER_SLOPES", "power_note",
+           "held_out_folds",
            "noise_estimate", "HeldOut", "RoverTrial", "RoverStep",
            "RoverLoopResult", "RoverLoopSetup", "min_held_out", "rover_loop_setup", "run_rover_loop"]
 
@@ -98,6 +99,25 @@ FOLDS = 5
 SCHEMES = ("kfold", "upper_half")
 #: fewest slopes a training set must hold (two parameters fitted, the effect's third, one to spare)
 MIN_TRAIN = 4
+#: fewer slopes than this and the loop says that an effect it did not name may still be there (measured:
+#: benchmarks/bench_rover_loop.py, docs/rover_level.md)
+POWER_SLOPES = 25
+
+
+def power_note(n_slopes: int):
+    """What a verdict of "no effect" is worth with ``n_slopes`` slopes: a sentence below :data:`POWER_SLOPES`,
+    None from there on.
+
+    Examples
+    --------
+    >>> power_note(25) is None, power_note(18).startswith("18 slopes")
+    (True, True)
+    """
+    if n_slopes >= POWER_SLOPES:
+        return None
+    return (f"{n_slopes} slopes: a candidate not accepted is not shown absent. An effect that bends only the upper "
+            f"part of the slip curve is carried by few held-out slopes there, and the point-by-point criterion (b) "
+            f"often refuses it below {POWER_SLOPES} slopes (synthetic benchmark, docs/rover_level.md)")
 
 
 def min_held_out(alpha: float) -> int:

@@ -16,7 +16,7 @@ import numpy as np
 from rovers import strict_json
 from validation import html as H
 from validation.acceptance import delta_aic
-from validation.rover_loop import SLIP_SCALE
+from validation.rover_loop import POWER_SLOPES, SLIP_SCALE, power_note
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
 
 __all__ = ["CURVE_POINTS", "Curves", "loop_curves", "rms_all", "rover_loop_document", "candidates_rows", "candidates_table",
@@ -151,6 +151,8 @@ def _reasons(doc, found, path="", out=None):
             out[path] = "no candidate passed the rule at this step"
         elif leaf == "convergence":
             out[path] = "a single-start fit (no multi-start record)"
+        elif path == "power_note":
+            out[path] = f"{POWER_SLOPES} slopes or more: no caveat on the verdicts' power"
         else:
             raise ValueError(f"rover loop.json: null at {path} has no reason")
     return out
@@ -189,6 +191,7 @@ def rover_loop_document(result, curves: Curves) -> dict:
                   for st in result.steps],
         "curves": {"slope_deg": deg(curves.slope), **{f"baseline_{c}": v for c, v in curves.baseline.items()},
                    **{f"final_{c}": v for c, v in curves.final.items()}},
+        "power_note": power_note(int(s.columns["slip"].size)),
         "runtime_s": result.runtime_s, "evaluations": result.evaluations,
     }
 
@@ -296,7 +299,9 @@ def _summary(result) -> str:
     if "sinkage" in s.channels:
         text += (f" Sinkage, held out: {1e3 * result.baseline_held_out.rms_sinkage:.2f} -> "
                  f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm.")
-    return text + f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
+    note = power_note(int(s.columns["slip"].size))
+    text += f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
+    return text + ("" if note is None else f" Note: {note}.")
 
 
 def write_rover_loop_report(result, out_dir) -> dict:

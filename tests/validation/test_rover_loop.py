@@ -344,6 +344,14 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert "not held out" in doc["null_reasons"]["steps[1].trials[0].held_out_gain"]
     html = open(paths["report.html"], encoding="utf-8").read()
     assert "<img" in html and "slip_sinkage" in html and "sign-flip p" in html
+    # 18 slopes: the verdicts carry the caveat on their power, in the JSON and in the report
+    assert doc["power_note"].startswith("18 slopes: a candidate not accepted is not shown absent")
+    assert "Note: 18 slopes" in html
+
+
+def test_the_power_note_threshold_is_pinned_on_both_sides():
+    assert rover_loop.POWER_SLOPES == 25
+    assert rover_loop.power_note(24).startswith("24 slopes") and rover_loop.power_note(25) is None
 
 
 # --- real runs on the rover model's own data ------------------------------------------------------------------
