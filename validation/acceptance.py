@@ -242,7 +242,7 @@ def sign_flip_p(reference, candidate, channels) -> float:
     :math:`p = (1 + \#\{\ge T\}) / (1 + N)` (Phipson & Smyth 2010, Stat. Appl. Genet. Mol. Biol. 9, 39).
     Unlike Wilcoxon's ranks it weighs each point by the size of its drop: with the 7-15 held-out slopes of a rover
     test, one slope where a candidate is worse by a trifle costs Wilcoxon's p the ranks above it (n = 9: p < 0.01
-    needs a negative rank sum of 2 or less), whatever the gain elsewhere, while a gain carried by k slopes alone
+    needs a negative rank sum of 3 or less), whatever the gain elsewhere, while a gain carried by k slopes alone
     still gives :math:`p \gtrsim 2^{-k}`. The smallest p is :math:`2^{-n}`, as for Wilcoxon.
 
     Examples
@@ -363,8 +363,8 @@ def judge(rule: AcceptanceRule, reference, candidate, lr: LikelihoodRatio, chann
     if not p < rule.alpha:
         failed.insert(1 if "a" in failed else 0, "b")
     numbers = (f"held-out score {reference.score:.4g} -> {candidate.score:.4g} ({-100 * gain:+.1f} %), "
-               f"{rule.test_name} p = {p:.2g}, likelihood ratio {lr.statistic:.3g} (chi2_{lr.dof} p = {lr.p_value:.2g}), "
-               f"Delta AIC = {daic:.1f}")
+               f"{rule.test_name} p = {p:.2g}, likelihood ratio {lr.statistic:.3g} "
+               f"(chi2_{lr.dof} p = {lr.p_value:.2g}), Delta AIC = {daic:.1f}")
     return Verdict(accepted=not failed, reason=describe(failed, rule) + numbers, gain=gain, p_value=p,
                    delta_aic=daic, lr=lr, failed=tuple(failed))
 

@@ -641,7 +641,8 @@ def run_rover_loop(data, soil: str | None = None, alpha: float = 0.01, min_gain:
     folds : int
         K of the K-fold scheme.
     paired_test : str
-        Criterion (b)'s test: ``"sign_flip"`` (default) or ``"wilcoxon"`` (:class:`validation.acceptance.AcceptanceRule`).
+        Criterion (b)'s test: ``"sign_flip"`` (default) or ``"wilcoxon"``
+        (:class:`validation.acceptance.AcceptanceRule`).
     workers : int or None
         Processes for the independent fits (1: in-line; None: min(2, cores)).
     progress : callable(str), optional

@@ -232,8 +232,9 @@ def candidates_table(result) -> str:
     return H.table(["step", "candidate", "fitted", "held-out gain", f"{rule.test_name} p", "LR p", "Delta AIC",
                     "verdict"], candidates_rows(result),
                    f"Candidates, one parameter each (multipass a switch). Rule: gain >= {rule.min_gain} "
-                   f"and {rule.test_name} p < {rule.alpha} (paired, per slope) on the held-out slopes ({result.setup.description}), LR p < "
-                   f"{result.setup.rule.alpha} and Delta AIC < 0 on the full-data fits; empty cells: not held out.")
+                   f"and {rule.test_name} p < {rule.alpha} (paired, per slope) on the held-out slopes "
+                   f"({result.setup.description}), LR p < {rule.alpha} and Delta AIC < 0 on the full-data fits; "
+                   "empty cells: not held out.")
 
 
 _LABEL = {"slip": "travel slip [-]", "sinkage": "mean wheel sinkage [mm]"}

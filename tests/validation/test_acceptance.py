@@ -164,11 +164,9 @@ def test_sign_flip_p_drawn_above_the_exact_size_agrees_with_the_exact_distributi
     rng = np.random.default_rng(5)
     drops = rng.normal(0.4, 1.0, 21)
     ref, cand = _pair(drops)
-    exact = sign_flip_p(ref, cand, ["sinkage"])                       # 21 <= 2^21 sums: exact at 21 if allowed
+    drawn = sign_flip_p(ref, cand, ["sinkage"])                       # 21 points > SIGN_FLIP_EXACT: drawn
     monkeypatch.setattr(acceptance, "SIGN_FLIP_EXACT", 21)
     exact = sign_flip_p(ref, cand, ["sinkage"])
-    monkeypatch.setattr(acceptance, "SIGN_FLIP_EXACT", 20)
-    drawn = sign_flip_p(ref, cand, ["sinkage"])
     n = acceptance.SIGN_FLIP_DRAWS
     assert 0.01 < exact < 0.5
     assert abs(drawn - exact) < 4 * np.sqrt(exact * (1 - exact) / n) + 1 / n
