@@ -8,7 +8,7 @@ Every case draws its own design from its seed (:func:`design`): the true soil (p
 random grid, slip noise 0.003-0.01, and the mean wheel sinkage with 1 or 2 mm of noise or no sinkage column at
 all. Hidden effects: none (baseline data), slip-sinkage n_1 drawn in [0.3, 0.6], multipass (the ruts of the
 wheels ahead followed); Scarecrow at 1 g. The loop runs with its default held-out scheme (5-fold over the
-interior slopes) and a cheap budget (declared start only, no Sobol starts for the candidates, at most one
+interior slopes) and a cheap budget (declared start only, no Sobol starts for the candidates, by default at most one
 effect) over the candidates grousers, slip_sinkage, multipass (the slope dependences cost one quasi-static solve
 per slope: they are run on the Scarecrow file, --scarecrow).
 
@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import statistics
 import time
 
@@ -36,6 +37,7 @@ from scipy import stats
 import terra
 from validation.acceptance import sign_flip_p, wilcoxon_p
 from validation.multistart import FitJob, fit_many, starts_for
+from validation.rover_indication import indication
 from validation.rover_level_scarecrow import scarecrow_data
 from validation.rover_loop import BUDGET, rover_loop_setup, run_rover_loop
 from validation.rover_loop_model import RoverSlipModel
@@ -111,14 +113,16 @@ def paired_ps(trial, channels) -> dict | None:
             "losses": {c: trial.held_out.losses[c].tolist() for c in channels}}
 
 
-def run_case(hidden: str, seed: int, paired_test: str = "sign_flip", slopes: int | None = None) -> dict:
-    """One loop on one synthetic data set; its record."""
+def run_case(hidden: str, seed: int, paired_test: str = "sign_flip", slopes: int | None = None,
+             max_effects: int = 1) -> dict:
+    """One loop on one synthetic data set; its record (``max_effects`` greedy steps at most)."""
     d = design(seed, hidden, slopes)
     t0 = time.perf_counter()
     lam = expected_lr(d)
-    r = run_rover_loop(_data(d), alpha=ALPHA, max_effects=1, candidates=CANDIDATES, baseline_sobol=0,
+    r = run_rover_loop(_data(d), alpha=ALPHA, max_effects=max_effects, candidates=CANDIDATES, baseline_sobol=0,
                        candidate_sobol=0, paired_test=paired_test)
     named = list(r.effects_added)
+    ind = indication(r)
     want = [] if hidden == "none" else [hidden]
     return {"hidden": hidden, "seed": seed, "effects": d["effects"], "n": int(d["slopes_deg"].size),
             "slopes_deg": [round(float(d["slopes_deg"][0]), 2), round(float(d["slopes_deg"][-1]), 2)],
@@ -130,20 +134,44 @@ def run_case(hidden: str, seed: int, paired_test: str = "sign_flip", slopes: int
             "sinkage_rms_after": r.final_held_out.rms_sinkage, "runtime_s": time.perf_counter() - t0,
             "paired_test": paired_test,
             "verdicts": {t.effect: t.reason for t in r.steps[0].trials} if r.steps else {},
-            "paired_p": {t.effect: paired_ps(t, list(r.setup.channels)) for t in r.steps[0].trials} if r.steps else {}}
+            "paired_p": {t.effect: paired_ps(t, list(r.setup.channels)) for t in r.steps[0].trials} if r.steps else {},
+            "max_effects": max_effects,
+            # the effect the last step indicates (fails (b) alone, the largest gain; validation.rover_indication)
+            "indicated": None if ind is None else ind.effect,
+            # every greedy step's verdicts (the first is "verdicts" above)
+            "step_verdicts": [{t.effect: t.reason for t in step.trials} for step in r.steps]}
+
+
+def indicated_of(rec):
+    """The indicated effect of a record (:func:`validation.rover_indication.indication`); for a log written
+    before the record had it, read from the first step's verdicts of a case that named nothing (the one failing
+    (b) alone with the largest held-out gain)."""
+    if "indicated" in rec:
+        return rec["indicated"]
+    if rec["named"]:
+        return None
+    alone = [(float(re.search(r"\((-?[0-9.]+) %\)", v).group(1)), e) for e, v in rec["verdicts"].items()
+             if v.startswith("rejected: (b)") and not re.search(r"\((a|c|d)\)", v)]
+    return min(alone)[1] if alone else None
 
 
 def table(records) -> str:
-    """Markdown table: per hidden effect, detection (all, visible) and spurious counts, RMS, runtime."""
-    rows = ["| hidden effect | cases | named right | named right, visible cases | spurious | held-out RMS slip "
-            "before -> after (median) | runtime [s] (median) |", "|---|---|---|---|---|---|---|"]
+    """Markdown table: per hidden effect, detection (all, visible), indication and spurious counts, RMS,
+    runtime."""
+    rows = ["| hidden effect | cases | named right | named right, visible cases | not named, indicated right "
+            "(indicated wrong) | spurious | held-out RMS slip before -> after (median) | runtime [s] (median) |",
+            "|---|---|---|---|---|---|---|---|"]
     for h in HIDDEN:
         rs = [r for r in records if r["hidden"] == h]
         if not rs:
             continue
         vis = [r for r in rs if r["visible"]]
+        ind = [indicated_of(r) for r in rs]
+        right = sum(i is not None and i == h for i in ind)
+        wrong = sum(i is not None and i != h for i in ind)
         rows.append(f"| {h} | {len(rs)} | {sum(r['detected'] for r in rs)} / {len(rs)} | "
-                    f"{sum(r['detected'] for r in vis)} / {len(vis)} | {sum(r['spurious'] for r in rs)} / {len(rs)} | "
+                    f"{sum(r['detected'] for r in vis)} / {len(vis)} | {right} ({wrong}) | "
+                    f"{sum(r['spurious'] for r in rs)} / {len(rs)} | "
                     f"{statistics.median(r['rms_before'] for r in rs):.4f} -> "
                     f"{statistics.median(r['rms_after'] for r in rs):.4f} | "
                     f"{statistics.median(r['runtime_s'] for r in rs):.0f} |")
@@ -176,6 +204,9 @@ def main() -> None:
     ap.add_argument("--scarecrow", action="store_true", help="also time the full loop on the Scarecrow file")
     ap.add_argument("--slopes", type=int, default=None,
                     help="every case with this many slopes instead of its drawn 11-17 (the rest of its design kept)")
+    ap.add_argument("--max-effects", type=int, default=1,
+                    help="greedy steps at most (default 1, the cheap budget; the CLI's default is 2)")
+    ap.add_argument("--seed-list", default=None, help="comma-separated seeds instead of --first-seed/--seeds")
     ap.add_argument("--paired-test", default="sign_flip", choices=("sign_flip", "wilcoxon"),
                     help="criterion (b)'s test (default the rover loop's, sign_flip; both p are logged)")
     args = ap.parse_args()
@@ -184,11 +215,13 @@ def main() -> None:
             print(table([json.loads(line) for line in fh if line.strip()]))
         return
     t0, records = time.perf_counter(), []
-    for seed in range(args.first_seed, args.first_seed + args.seeds):
+    seeds = ([int(x) for x in args.seed_list.split(",")] if args.seed_list
+             else range(args.first_seed, args.first_seed + args.seeds))
+    for seed in seeds:
         for h in args.hidden.split(","):
             if args.max_wall is not None and time.perf_counter() - t0 > args.max_wall:
                 break
-            rec = run_case(h, seed, args.paired_test, args.slopes)
+            rec = run_case(h, seed, args.paired_test, args.slopes, args.max_effects)
             records.append(rec)
             print(json.dumps(rec), flush=True)
             if args.log:

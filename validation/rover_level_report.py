@@ -191,6 +191,7 @@ def rover_level_section(ctx: dict):
 def _loop(ctx, say):
     """The rover loop on the Scarecrow file, and (with ``ctx["dynamic"]``) its dynamic check."""
     from validation.rover_level_loop import REPORT_BUDGET, dynamic_check, scarecrow_loop
+    from validation.rover_indication import indication, no_indication_reason
     from validation.rover_loop import power_note
     from validation.rover_loop_report import (candidates_rows, candidates_table, interval95, loop_curves,
                                               loop_figure, rms_all)
@@ -204,6 +205,8 @@ def _loop(ctx, say):
             "held_out_rms_slip": {"baseline": r.baseline_held_out.rms_slip, "final": r.final_held_out.rms_slip},
             "held_out_scheme": r.setup.description, "paired_test": r.setup.rule.paired_test,
             "power_note": power_note(int(r.setup.columns["slip"].size)),
+            "indicated": None if (ind := indication(r)) is None else ind.as_dict(),
+            "indicated_reason": no_indication_reason(r) if ind is None else None,
             "rms_slip_all": {"baseline": rms_all(r.baseline_fit, "slip", r.setup.scales),
                              "final": rms_all(f, "slip", r.setup.scales)},
             "final_values": dict(f.values), "final_interval95": {p.name: interval95(f, p.name)
@@ -221,7 +224,8 @@ def _loop(ctx, say):
         f"{r.baseline_fit.convergence.n_agree} of {r.baseline_fit.convergence.n_starts} starts agree). Accepted: "
         f"{added}. RMS slip error on the held-out slopes {r.baseline_held_out.rms_slip:.4f} -> "
         f"{r.final_held_out.rms_slip:.4f}; fitted on all slopes {data['rms_slip_all']['baseline']:.4f} -> "
-        f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s)."
+        f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s). Indicated, not established: "
+        + (f"none ({data['indicated_reason']})." if ind is None else f"{ind.finding()}.")
         + ("" if data["power_note"] is None else f" Note: {data['power_note']}.")),
              loop_figure(r, loop_curves(r)), candidates_table(r)]
     if not ctx.get("dynamic"):

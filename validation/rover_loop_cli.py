@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 
 from rovers.outdir import open_output_dir
+from validation.rover_indication import indication
 from validation.rover_loop import FOLDS, rover_loop_setup, run_rover_loop
 from validation.rover_loop_report import write_rover_loop_report
 from validation.parallel import resolve_workers
@@ -54,6 +55,9 @@ def run_rover_level(args, say) -> int:
                                 workers=args.workers, progress=say, held_out=scheme, folds=folds)
         paths = write_rover_loop_report(result, out.path)
     paths = {name: os.path.join(args.out, name) for name in paths}
+    ind = indication(result)
+    if ind is not None:
+        say(f"loop (rover level): {ind.sentence()}")
     say(f"loop (rover level): effects added {list(result.effects_added) or 'none'}; held-out RMS slip "
         f"{result.baseline_held_out.rms_slip:.4f} -> {result.final_held_out.rms_slip:.4f}; wrote "
         f"{paths['loop.json']} and {paths['report.html']} ({result.runtime_s:.1f} s)")

@@ -16,6 +16,7 @@ import numpy as np
 from rovers import strict_json
 from validation import html as H
 from validation.acceptance import delta_aic
+from validation.rover_indication import fails_paired_test_alone, indication, no_indication_reason
 from validation.rover_loop import POWER_SLOPES, SLIP_SCALE, power_note
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
 
@@ -192,6 +193,8 @@ def rover_loop_document(result, curves: Curves) -> dict:
         "curves": {"slope_deg": deg(curves.slope), **{f"baseline_{c}": v for c, v in curves.baseline.items()},
                    **{f"final_{c}": v for c, v in curves.final.items()}},
         "power_note": power_note(int(s.columns["slip"].size)),
+        # a candidate of the last step that fails only (b): not added, not absent (validation.rover_indication)
+        "indicated": None if (ind := indication(result)) is None else ind.as_dict(),
         "runtime_s": result.runtime_s, "evaluations": result.evaluations,
     }
 
@@ -208,12 +211,14 @@ def candidates_rows(result) -> list:
     >>> candidates_rows(r)[0][:3]                                             # doctest: +SKIP
     [1, 'grousers', 'h_g = 0.004402 m']
     """
-    rows = []
+    rows, last = [], len(result.steps)
     for k, st in enumerate(result.steps, start=1):
         for t in st.trials:
             p = EFFECTS[t.effect].parameter
             value = "switch on" if p is None else f"{p.name} = {t.fit.values[p.name]:.4g} {p.unit}"
             verdict = "accepted" + (" (added)" if st.added == t.effect else "") if t.accepted else t.reason
+            if k == last and st.added is None and fails_paired_test_alone(t):
+                verdict = "indicated, not established (fails (b) alone); " + verdict
             rows.append([k, t.effect, value, None if t.verdict is None else t.verdict.gain,
                          None if t.verdict is None else t.verdict.p_value, t.lr.p_value,
                          delta_aic(t.lr), verdict])
@@ -300,6 +305,9 @@ def _summary(result) -> str:
     if "sinkage" in s.channels:
         text += (f" Sinkage, held out: {1e3 * result.baseline_held_out.rms_sinkage:.2f} -> "
                  f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm.")
+    ind = indication(result)
+    if ind is not None:
+        text += f" {ind.sentence()[0].upper()}{ind.sentence()[1:]}."
     note = power_note(int(s.columns["slip"].size))
     text += f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
     return text + ("" if note is None else f" Note: {note}.")
@@ -315,7 +323,7 @@ def write_rover_loop_report(result, out_dir) -> dict:
     """
     curves = loop_curves(result)
     doc = rover_loop_document(result, curves)
-    found = {}
+    found = {} if doc["indicated"] is not None else {"indicated": no_indication_reason(result)}
     plain = strict_json.to_plain(doc, found)
     paths = {"loop.json": os.path.join(out_dir, "loop.json"), "report.html": os.path.join(out_dir, "report.html")}
     strict_json.write_json(paths["loop.json"], plain, indent=1, reasons=_reasons(plain, found))

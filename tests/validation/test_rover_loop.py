@@ -18,6 +18,7 @@ from scipy import stats
 
 import terra
 import validation.acceptance as acceptance
+import validation.rover_indication as rover_indication
 import validation.rover_loop as rover_loop
 import validation.rover_loop_report as rover_loop_report
 from rovers.cli import main
@@ -342,11 +343,58 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert doc["null_reasons"]["steps[1].added"].startswith("no candidate passed")
     assert doc["steps"][1]["trials"][0]["held_out_gain"] is None
     assert "not held out" in doc["null_reasons"]["steps[1].trials[0].held_out_gain"]
+    # grousers failed (c) and (d) at the last step: nothing indicated
+    assert doc["indicated"] is None and doc["null_reasons"]["indicated"].startswith("no candidate of the last step")
     html = open(paths["report.html"], encoding="utf-8").read()
     assert "<img" in html and "slip_sinkage" in html and "sign-flip p" in html
     # 18 slopes: the verdicts carry the caveat on their power, in the JSON and in the report
     assert doc["power_note"].startswith("18 slopes: a candidate not accepted is not shown absent")
     assert "Note: 18 slopes" in html
+
+
+_FULL = {("baseline", "all", ""): 100.0, ("baseline", "lower", ""): 50.0,
+         ("baseline + slip_sinkage", "all", ""): _cost_for(30.0), ("baseline + slip_sinkage", "lower", ""): 40.0,
+         ("baseline + grousers", "all", ""): _cost_for(20.0), ("baseline + grousers", "lower", ""): 40.0}
+
+
+@pytest.mark.parametrize("carried, indicated", [(9.0, True), (1.2, False)])   # held-out gain 0.60 / 0.036
+def test_a_gain_carried_by_three_slopes_is_indicated_not_added(monkeypatch, tmp_path, carried, indicated):
+    # three of 16 held-out slopes carry the drop: sign-flip p = 1/8 fails (b); with gain 0.60 the candidate
+    # fails (b) alone (indicated), with 0.036 it fails (a) as well (not indicated)
+    base = np.r_[np.ones(13), np.full(3, carried)]
+    r, _ = _run(monkeypatch, _FULL, {"baseline": base, "baseline + slip_sinkage": np.ones(16)})
+    t = r.steps[0].trials[0]
+    assert r.effects_added == () and t.verdict.p_value == pytest.approx(1 / 8)
+    assert t.verdict.failed == (("b",) if indicated else ("a", "b"))
+    ind = rover_indication.indication(r)
+    assert (ind is not None) is indicated
+    monkeypatch.setattr(rover_loop_report, "CURVE_POINTS", 6)
+    paths = write_rover_loop_report(r, tmp_path)
+    doc = json.loads(open(paths["loop.json"], encoding="utf-8").read())
+    html = open(paths["report.html"], encoding="utf-8").read()
+    if indicated:
+        assert ind.effect == "slip_sinkage" and ind.gain == pytest.approx(0.6) and ind.n_slopes == 18
+        assert doc["indicated"]["effect"] == "slip_sinkage" and doc["indicated"]["paired_p"] == pytest.approx(0.125)
+        assert "Indicated, not established: slip_sinkage" in html
+        assert "indicated, not established (fails (b) alone); rejected: (b)" in html
+    else:
+        assert doc["indicated"] is None and "indicated" in doc["null_reasons"]
+        assert "not established" not in html
+
+
+def test_the_indicated_effect_is_the_largest_gain_failing_b_alone(monkeypatch):
+    losses = {"baseline": np.r_[np.ones(13), np.full(3, 9.0)],
+              "baseline + slip_sinkage": np.ones(16), "baseline + grousers": np.r_[np.ones(13), np.full(3, 5.0)]}
+    r, _ = _run(monkeypatch, _FULL, losses, candidates=("grousers", "slip_sinkage"))
+    ind = rover_indication.indication(r)
+    assert r.effects_added == () and ind.effect == "slip_sinkage" and ind.others == ("grousers",)
+    assert ind.lr_p == pytest.approx(stats.chi2.sf(30.0, 1), rel=1e-9)
+
+
+def test_an_accepted_effect_leaves_nothing_indicated(monkeypatch):
+    r, _ = _run(monkeypatch, _FULL, {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, 0.5)})
+    assert r.effects_added == ("slip_sinkage",) and rover_indication.indication(r) is None
+    assert rover_indication.no_indication_reason(r).startswith("the last step added an effect")
 
 
 def test_the_power_note_threshold_is_pinned_on_both_sides():
