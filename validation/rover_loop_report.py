@@ -43,6 +43,15 @@ class Curves:
     slope: np.ndarray
     baseline: dict
     final: dict
+    indicated: dict | None = None
+
+
+def _indicated_trial(result):
+    """The last step's trial of the indicated effect (:func:`validation.rover_indication.indication`), or None."""
+    ind = indication(result)
+    if ind is None:
+        return None
+    return next(t for t in result.steps[-1].trials if t.effect == ind.effect)
 
 
 def loop_curves(result) -> Curves:
@@ -64,7 +73,11 @@ def loop_curves(result) -> Curves:
         out = model.predict(fit.values, grid)
         return {c: out[c] for c in result.setup.channels}
 
-    return Curves(grid["slope"], curves(result.baseline, result.baseline_fit), curves(result.final, result.final_fit))
+    t = _indicated_trial(result)
+    # the indicated candidate (not added): the final model with its effect, at its full-data fit
+    indicated = None if t is None else curves(result.final.with_effect(t.effect), t.fit)
+    return Curves(grid["slope"], curves(result.baseline, result.baseline_fit), curves(result.final, result.final_fit),
+                  indicated)
 
 
 def interval95(fit, name):
@@ -191,7 +204,8 @@ def rover_loop_document(result, curves: Curves) -> dict:
         "steps": [{"model": st.model, "added": st.added, "trials": [_trial_record(t) for t in st.trials]}
                   for st in result.steps],
         "curves": {"slope_deg": deg(curves.slope), **{f"baseline_{c}": v for c, v in curves.baseline.items()},
-                   **{f"final_{c}": v for c, v in curves.final.items()}},
+                   **{f"final_{c}": v for c, v in curves.final.items()},
+                   **{f"indicated_{c}": v for c, v in (curves.indicated or {}).items()}},
         "power_note": power_note(int(s.columns["slip"].size)),
         # a candidate of the last step that fails only (b): not added, not absent (validation.rover_indication)
         "indicated": None if (ind := indication(result)) is None else ind.as_dict(),
@@ -258,6 +272,7 @@ def loop_figure(result, curves: Curves, path=None) -> str:
     s = result.setup
     fig, axes = H.figure(len(s.channels), 2, 11.0, 4.0 * len(s.channels))
     a, grid, held = np.degrees(s.columns["slope"]), np.degrees(curves.slope), s.held
+    indicated = _indicated_trial(result) if curves.indicated is not None else None
     for row, c in enumerate(s.channels):
         y = _UNIT[c] * s.columns[c]
         left, right = axes[row, 0], axes[row, 1]
@@ -265,6 +280,9 @@ def loop_figure(result, curves: Curves, path=None) -> str:
         left.plot(grid, _UNIT[c] * curves.baseline[c], "-", color="tab:blue", label=f"baseline ({result.baseline.name})")
         if result.effects_added:
             left.plot(grid, _UNIT[c] * curves.final[c], "-", color="tab:red", label=f"final ({result.final.name})")
+        if indicated is not None:
+            left.plot(grid, _UNIT[c] * curves.indicated[c], "--", color="tab:orange",
+                      label=f"indicated, not added (+ {indicated.effect})")
         left.set_title(f"{c}: fitted on all slopes", fontsize=9)
         right.plot(a, y, "ks", ms=5, mfc="none", label="data")
         right.plot(a[held], _UNIT[c] * result.baseline_held_out.predicted[c], "x", color="tab:blue", ms=7,
@@ -272,6 +290,9 @@ def loop_figure(result, curves: Curves, path=None) -> str:
         if result.effects_added:
             right.plot(a[held], _UNIT[c] * result.final_held_out.predicted[c], "+", color="tab:red", ms=8,
                        label="final, held out")
+        if indicated is not None:
+            right.plot(a[held], _UNIT[c] * indicated.held_out.predicted[c], "o", color="tab:orange", ms=4,
+                       label=f"+ {indicated.effect} (indicated), held out")
         right.set_title(f"{c}: each held-out slope predicted by the fit that left it out", fontsize=9)
         for ax in (left, right):
             ax.set_xlabel("slope (rover pitch) [deg]")
@@ -287,6 +308,9 @@ def loop_figure(result, curves: Curves, path=None) -> str:
     if "sinkage" in s.channels:
         rms += (f"; sinkage {1e3 * result.baseline_held_out.rms_sinkage:.2f} mm baseline, "
                 f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm final")
+    if indicated is not None:
+        rms += (f"; dashed and circles: the indicated {indicated.effect}, not added, RMS slip held out "
+                f"{indicated.held_out.rms_slip:.4f}")
     return H.figure_html(fig, f"{os.path.basename(s.source)}: the quasi-static rover model against slope (slip 1: no "
                               "steady climb). Left: fitted on all slopes; right: the held-out predictions, what the "
                               f"held-out score measures ({s.description}; {rms}).")

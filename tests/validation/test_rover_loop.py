@@ -377,9 +377,12 @@ def test_a_gain_carried_by_three_slopes_is_indicated_not_added(monkeypatch, tmp_
         assert doc["indicated"]["effect"] == "slip_sinkage" and doc["indicated"]["paired_p"] == pytest.approx(0.125)
         assert "Indicated, not established: slip_sinkage" in html
         assert "indicated, not established (fails (b) alone); rejected: (b)" in html
+        # its curve beside the baseline's (the candidate's full-data fit, not added to the final model)
+        assert len(doc["curves"]["indicated_slip"]) == 6 and doc["curves"]["final_slip"] == doc["curves"]["baseline_slip"]
+        assert "the indicated slip_sinkage, not added" in html
     else:
         assert doc["indicated"] is None and "indicated" in doc["null_reasons"]
-        assert "not established" not in html
+        assert "not established" not in html and "indicated_slip" not in doc["curves"]
 
 
 def test_the_indicated_effect_is_the_largest_gain_failing_b_alone(monkeypatch):
