@@ -11,6 +11,8 @@ Shapes are continuous (the paper: step obstacles are out of scope): :class:`Flat
 :class:`DeformableTerrain` adds a regular grid of soil columns. Each cell keeps its layer thickness t, bulk
 density rho, largest depth z_u and pressure p_u reached. A wheel that has passed leaves the rut
 z_s = z_u - p_u / k_u (Wong's unloading line, :mod:`terra.multipass`); the next wheel reloads along that line.
+A contact reads the cells at a point as their quadratic B-spline (:mod:`terra.cell_reading`: C^1, so that a rut's
+entry puts no kink in a wheel's forces; virgin cells beyond the grid).
 
 Conservation rule
 -----------------
@@ -44,6 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from terra._checks import check_scalar
+from terra.cell_reading import CellStencil, cell_stencil, read_cells
 from terra.multipass import RepetitiveLoading, rut_depth
 
 
@@ -287,7 +290,7 @@ class Terrain:
 
 
 # ----------------------------------------------------------------------------------- deformable terrain
-#: the cell fields of a DeformableTerrain that contacts interpolate, in the order of its one array of them
+#: the cell fields of a DeformableTerrain that contacts read, in the order of its one array of them
 _CELL_FIELDS = ("thickness", "z_u", "p_u", "k_u", "shear_x", "shear_y")
 
 
@@ -357,18 +360,12 @@ class DeformableTerrain:
         self.n_x, self.n_y = int(round((x1 - x0) / h)), int(round((y1 - y0) / h))
         self.x_0, self.y_0 = x0, y0
         self.rho = np.full((self.n_x, self.n_y), self.density)
-        # the fields a contact interpolates, one (6, n_x, n_y) array (one gather for all of them); the unloading
+        # the fields a contact reads, one (6, n_x, n_y) array (one gather for all of them); the unloading
         # slope each cell was unloaded along (Wong's k_u at its z_u), and the shear it keeps
         cells = np.zeros((len(_CELL_FIELDS), self.n_x, self.n_y))
         cells[0], cells[3] = self.layer_thickness, self.repetitive_loading.k_0
         self._bind(cells)
-        # grid constants of the interpolation, (2, 1) for (x, y)
-        self._origin = np.array([[self.x_0], [self.y_0]])
-        self._inner = np.array([[self.n_x - 0.5], [self.n_y - 0.5]])
-        self._top = np.array([[self.n_x - 1.0], [self.n_y - 1.0]])
-        self._last = np.array([[self.n_x - 2], [self.n_y - 2]])
-        self._offsets = np.array([[0], [self.n_y], [1], [self.n_y + 1]])
-        self._last_stencil = None       # (key, stencil) of the last interpolation (see _stencil)
+        self._last_stencil = None       # (key, stencil) of the last reading (see _stencil)
 
     def _bind(self, cells) -> None:
         """The cell fields (thickness, z_u, p_u, k_u, shear_x, shear_y) as views of one array."""
@@ -405,11 +402,11 @@ class DeformableTerrain:
         X, Y = np.meshgrid(xs, ys, indexing="ij")
         return X, Y, (slice(i0, i1), slice(j0, j1))
 
-    def _stencil(self, x, y):
-        """(corners, weights, shape) of the bilinear interpolation at (x, y): the flat indices (4, N) of the four
-        neighbouring cell centres (i, j), (i+1, j), (i, j+1), (i+1, j+1), their weights (0 outside the grid) and the
-        shape of x. It depends on (x, y) and the grid alone (fixed at construction), so the last one is kept: a
-        wheel's contact asks for the rut depth under its rim and then for the soil memory at the same point."""
+    def _stencil(self, x, y) -> CellStencil:
+        """The :class:`terra.cell_reading.CellStencil` of the reading at (x, y) (the nine nearest cells and their
+        quadratic B-spline weights). It depends on (x, y) and the grid alone (fixed at construction), so the last
+        one is kept: a wheel's contact asks for the rut depth under its rim and then for the soil memory at the
+        same point."""
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         if x.shape != y.shape:
             x, y = np.broadcast_arrays(x, y)
@@ -417,46 +414,23 @@ class DeformableTerrain:
         last = getattr(self, "_last_stencil", None)   # (a terrain unpickled from a version without it: None)
         if last is not None and last[0] == key:
             return last[1]
-        # fractional cell index (between cell centres) of x and y, the rows of one (2, N) array
-        f = np.array([x.reshape(-1), y.reshape(-1)])
-        f -= self._origin
-        f /= self.cell_size
-        f -= 0.5
-        inside = (f > -0.5) & (f < self._inner)
-        np.maximum(f, 0.0, out=f)
-        np.minimum(f, self._top, out=f)
-        ij = f.astype(int)
-        np.minimum(ij, self._last, out=ij)
-        frac = f - ij
-        # the four neighbouring cell centres (i, j), (i+1, j), (i, j+1), (i+1, j+1) in the flattened grid
-        corners = ij[0] * self.n_y
-        corners += ij[1]
-        corners = corners + self._offsets
-        # their bilinear weights (1-a)(1-c), a(1-c), (1-a)c, ac, with (a, c) = frac: [m, l] = w_x[l] w_y[m]
-        factors = np.array([1.0 - frac, frac])
-        weights = (factors[None, :, 0] * factors[:, None, 1]).reshape(4, -1)
-        weights *= inside[0] & inside[1]
-        stencil = (corners, weights, x.shape)
+        stencil = cell_stencil(x, y, (self.x_0, self.y_0), self.cell_size, (self.n_x, self.n_y))
         self._last_stencil = (key, stencil)
         return stencil
 
-    def _bilinear(self, x, y, fields: slice):
+    def _read(self, x, y, fields: slice):
         """Values of the cell fields ``fields`` (a slice of thickness, z_u, p_u, k_u, shear_x, shear_y) at (x, y),
-        bilinear between cell centres (0 outside the grid); the thickness t comes out as the rut depth z_s = H - t.
-        (Few and plain numpy calls: a rover's right-hand side asks for a handful of points twice per call.)
-        """
-        corners, weights, shape = self._stencil(x, y)
-        cells = self._cell_fields()[fields]
-        taken = cells.reshape(cells.shape[0], -1)[:, corners]            # (fields, 4, N), indexed first
-        if (fields.start or 0) == 0:
-            np.subtract(self.layer_thickness, taken[0], out=taken[0])    # z_s = H - t at the cell centres
-        taken *= weights
-        return np.add.reduce(taken, axis=1).reshape((cells.shape[0],) + shape)
+        the C^1 quadratic B-spline reading of the cell values (:mod:`terra.cell_reading`; virgin cells beyond the
+        grid's edge); the thickness t comes out as the rut depth z_s = H - t."""
+        virgin = np.array([0.0, 0.0, 0.0, self.repetitive_loading.k_0, 0.0, 0.0])[fields]
+        complement = self.layer_thickness if (fields.start or 0) == 0 else None
+        return read_cells(self._cell_fields()[fields], self._stencil(x, y), virgin, complement)
 
     def rut_depth(self, x, y):
-        """Rut depth z_s = H - t at (x, y), bilinear between cell centres, 0 outside the grid; m."""
-        # z_s = H - t at the cell centres, interpolated
-        return self._bilinear(x, y, slice(0, 1))[0]
+        """Rut depth z_s = H - t at (x, y), the C^1 reading of the cells (:mod:`terra.cell_reading`), 0 well outside
+        the grid; m."""
+        # z_s = H - t at the cell centres, read as their quadratic B-spline
+        return self._read(x, y, slice(0, 1))[0]
 
     def height(self, x, y):
         """Height of the (rutted) surface at (x, y), m."""
@@ -476,23 +450,23 @@ class DeformableTerrain:
         return np.minimum(np.maximum(i, 0), self.n_x - 1), np.minimum(np.maximum(j, 0), self.n_y - 1), inside
 
     def loading_state(self, x, y):
-        """(z_s, z_u, p_u, k_u) at (x, y) for :func:`terra.multipass.reloading_pressure`, bilinear between cell
-        centres like the rut depth (virgin outside the grid), so that a wheel moving over the cells (in any
+        """(z_s, z_u, p_u, k_u) at (x, y) for :func:`terra.multipass.reloading_pressure`, the same C^1 reading of
+        the cells as the rut depth (virgin cells beyond the grid), so that a wheel moving over the cells (in any
         direction: a rover sliding back into its ruts) sees its soil change continuously."""
-        z_s, z_u, p_u, k_u = self._bilinear(x, y, slice(0, 4))
+        z_s, z_u, p_u, k_u = self._read(x, y, slice(0, 4))
         # k_u: the slope of Wong's line the cells were unloaded along, k_u = k_0 + A_u z_u (or the contact's own)
         return np.maximum(z_s, 0.0), z_u, p_u, np.where(z_u > 0.0, k_u, self.repetitive_loading.k_0)
 
     def soil_memory(self, x, y) -> SoilMemory:
-        """:meth:`loading_state` and :meth:`shear_history` in one :class:`SoilMemory` (one interpolation)."""
-        z_s, z_u, p_u, k_u, h_x, h_y = self._bilinear(x, y, slice(0, 6))
+        """:meth:`loading_state` and :meth:`shear_history` in one :class:`SoilMemory` (one reading)."""
+        z_s, z_u, p_u, k_u, h_x, h_y = self._read(x, y, slice(0, 6))
         return SoilMemory(np.maximum(z_s, 0.0), z_u, p_u, np.where(z_u > 0.0, k_u, self.repetitive_loading.k_0),
                           h_x, h_y, self.repetitive_loading.shear_reload)
 
     def shear_history(self, x, y):
-        """(h_x, h_y): the shear displacement the last wheel left in the soil at (x, y), world axes, m (bilinear
-        between cell centres, 0 where no wheel passed; :mod:`terra.repetitive_shear`)."""
-        h_x, h_y = self._bilinear(x, y, slice(4, 6))
+        """(h_x, h_y): the shear displacement the last wheel left in the soil at (x, y), world axes, m (the C^1
+        reading of the cells, 0 where no wheel passed; :mod:`terra.repetitive_shear`)."""
+        h_x, h_y = self._read(x, y, slice(4, 6))
         return h_x, h_y
 
     def total_mass(self) -> float:

@@ -116,5 +116,12 @@ def test_the_rheological_soil_unloads_along_its_own_stiffness_whatever_the_terra
         i, j = np.unravel_index(np.argmax(ground.z_u), ground.z_u.shape)
         z_u, p_u = ground.z_u[i, j], ground.p_u[i, j]
         assert math.isclose(ground.layer_thickness - ground.thickness[i, j], z_u - p_u / k_u(z_u), rel_tol=1e-12)
-        assert math.isclose(float(ground.loading_state(*(a[i, j] for a in ground.cell_centres()))[3]), k_u(z_u),
-                            rel_tol=1e-12)
+        assert math.isclose(float(ground.k_u[i, j]), k_u(z_u), rel_tol=1e-12)
+        # read at a cell centre whose eight neighbours are rutted as well (the reading takes nine cells,
+        # terra.cell_reading): the slope of the same line, k_u affine in z_u
+        rutted = ground.z_u > 0.0
+        interior = rutted[1:-1, 1:-1] & rutted[:-2, 1:-1] & rutted[2:, 1:-1] & rutted[1:-1, :-2] & rutted[1:-1, 2:]
+        interior &= rutted[:-2, :-2] & rutted[2:, 2:] & rutted[:-2, 2:] & rutted[2:, :-2]
+        i, j = np.argwhere(interior)[0] + 1
+        _, z_u_read, _, k_u_read = ground.loading_state(*(a[i, j] for a in ground.cell_centres()))
+        assert math.isclose(float(k_u_read), k_u(float(z_u_read)), rel_tol=1e-12)

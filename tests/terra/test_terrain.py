@@ -174,30 +174,37 @@ def test_rheological_wheel_in_a_rut_sinks_less():
     assert z_second < 0.2 * z_first
 
 
-def test_rut_depth_is_bilinear_between_cell_centres_as_scipy_interpolates_it():
-    from scipy.interpolate import RegularGridInterpolator
+def _bspline_oracle(values, virgin, x, y, x_0, y_0, h):
+    """The quadratic B-spline reading by a direct sum of scipy's basis element over the grid padded with two rings
+    of virgin cells (independent of terra.cell_reading)."""
+    from scipy.interpolate import BSpline
 
+    B = BSpline.basis_element([-1.5, -0.5, 0.5, 1.5], extrapolate=False)
+    padded = np.pad(values, 2, constant_values=virgin)
+    i = np.arange(padded.shape[0]) - 2
+    j = np.arange(padded.shape[1]) - 2
+    bx = np.nan_to_num(B((x[:, None] - x_0) / h - 0.5 - i[None]))
+    by = np.nan_to_num(B((y[:, None] - y_0) / h - 0.5 - j[None]))
+    return np.einsum("ni,ij,nj->n", bx, padded, by)
+
+
+def test_rut_depth_is_the_quadratic_bspline_of_the_cells_with_virgin_cells_beyond_the_grid():
     ground = DeformableTerrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (0.0, 1.0), (0.0, 0.5), 0.01,
                                RepetitiveLoading(2e7, 5e8), 0.3, 1600.0, 0.0)
     rng = np.random.default_rng(0)
     ground.thickness[:] = 0.3 - rng.uniform(0.0, 0.02, ground.thickness.shape)
-    x, y = rng.uniform(-0.1, 1.1, 500), rng.uniform(-0.1, 0.6, 500)
-    X, Y = (np.arange(100) + 0.5) * 0.01, (np.arange(50) + 0.5) * 0.01
-    # within half a cell of the edge the value of the edge cell holds (clamped), outside the grid no rut
-    clamped = np.column_stack([np.clip(x, X[0], X[-1]), np.clip(y, Y[0], Y[-1])])
-    ref = RegularGridInterpolator((X, Y), 0.3 - ground.thickness)(clamped)
-    inside = (x > 0) & (x < 1) & (y > 0) & (y < 0.5)
+    # inside, across the edge (virgin cells beyond it: continuous) and well outside (no rut)
+    x, y = rng.uniform(-0.02, 1.02, 500), rng.uniform(-0.02, 0.52, 500)
     got = ground.rut_depth(x, y)
-    np.testing.assert_allclose(got[inside], ref[inside], rtol=0, atol=1e-15)
-    assert np.all(got[~inside] == 0.0) and inside.sum() > 300
+    np.testing.assert_allclose(got, _bspline_oracle(0.3 - ground.thickness, 0.0, x, y, 0.0, 0.0, 0.01),
+                               rtol=0, atol=1e-15)
+    assert np.all(ground.rut_depth(np.array([-0.016, 1.016, 0.5]), np.array([0.2, 0.2, 0.516])) == 0.0)
     # scalar in, scalar out; 2-d grids keep their shape
     assert np.ndim(ground.rut_depth(0.5, 0.25)) == 0 and float(ground.height(x[0], y[0])) == -got[0]
     assert ground.rut_depth(x.reshape(20, 25), y.reshape(20, 25)).shape == (20, 25)
 
 
-def test_loading_state_is_bilinear_too_so_a_wheel_sliding_back_into_its_rut_sees_no_jump():
-    from scipy.interpolate import RegularGridInterpolator
-
+def test_loading_state_is_the_same_reading_so_a_wheel_sliding_back_into_its_rut_sees_no_jump():
     ground = DeformableTerrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (0.0, 1.0), (0.0, 0.5), 0.01,
                                RepetitiveLoading(2e7, 5e8), 0.3, 1600.0, 0.0)
     rng = np.random.default_rng(1)
@@ -207,11 +214,10 @@ def test_loading_state_is_bilinear_too_so_a_wheel_sliding_back_into_its_rut_sees
     # each cell keeps the slope of the line it was unloaded along (record_pass sets it): Wong's k_0 + A_u z_u
     ground.k_u[:] = ground.repetitive_loading.unloading_stiffness(ground.z_u)
     x, y = rng.uniform(0.02, 0.98, 300), rng.uniform(0.02, 0.48, 300)
-    X, Y = (np.arange(100) + 0.5) * 0.01, (np.arange(50) + 0.5) * 0.01
     z_s, z_u, p_u, k_u = ground.loading_state(x, y)
     for got, grid in ((z_s, 0.3 - ground.thickness), (z_u, ground.z_u), (p_u, ground.p_u)):
-        np.testing.assert_allclose(got, RegularGridInterpolator((X, Y), grid)(np.column_stack([x, y])),
-                                   rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(got, _bspline_oracle(grid, 0.0, x, y, 0.0, 0.0, 0.01), rtol=1e-12, atol=1e-15)
+    # k_u affine in z_u cell by cell: the reading keeps it so (the weights sum to 1)
     np.testing.assert_allclose(k_u, 2e7 + 5e8 * z_u, rtol=1e-12)
     # across a cell boundary the state moves by O(dx), not by the jump between the cells
     a, b = ground.loading_state(np.array([0.3 - 1e-9]), np.array([0.2])), ground.loading_state(0.3 + 1e-9, 0.2)

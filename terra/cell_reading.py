@@ -1,0 +1,196 @@
+r"""Reading cell fields at a point: the tensor-product quadratic B-spline of the cell values (a C^1 reading).
+
+A :class:`terra.terrain.DeformableTerrain` keeps its soil memory (rut depth, largest depth, its pressure, the
+unloading slope, the shear left behind) as one value per square cell of edge :math:`\Delta`. A wheel's contact
+reads these fields at one point, its lowest rim point. The reading is the quadratic B-spline whose coefficients
+are the cell values, centred on the cell centres:
+
+.. math::
+
+    f(x, y) = \sum_{i, j} v_{ij}\, B\!\left(\frac{x - x_i}{\Delta}\right) B\!\left(\frac{y - y_j}{\Delta}\right),
+    \qquad
+    B(s) = \begin{cases} \frac{3}{4} - s^2, & |s| \le \frac{1}{2} \\
+    \frac{1}{2}\left(\frac{3}{2} - |s|\right)^2, & \frac{1}{2} \le |s| \le \frac{3}{2} \\
+    0, & |s| \ge \frac{3}{2} \end{cases}
+
+(the uniform quadratic B-spline, de Boor [1]). Along one axis, with i the nearest cell centre and
+:math:`u = (x - x_i)/\Delta \in [-\frac{1}{2}, \frac{1}{2}]`, three cells enter with the weights
+
+.. math::
+
+    w_{i-1} = \tfrac{1}{2}\left(\tfrac{1}{2} - u\right)^2, \quad w_i = \tfrac{3}{4} - u^2, \quad
+    w_{i+1} = \tfrac{1}{2}\left(\tfrac{1}{2} + u\right)^2 \qquad (w_{i-1} + w_i + w_{i+1} = 1),
+
+nine cells in the plane. Properties: the weights are non-negative and sum to 1 (a reading lies between the cell
+values: a rut depth, a pressure are never negative); a field linear in the cell indices is read exactly
+(:math:`\sum_k k\, w_k = i + u`: flat and uniformly sloping cell fields read as before); the reading is C^1 (its
+gradient is continuous across the cell boundaries and through the cell centres).
+
+Why not bilinear interpolation between cell centres: it is only C^0. Its gradient jumps at every cell centre, so a
+rut that begins with a step of one cell, or along a ramp of several cells, is a chain of kinks in a contact's
+right-hand side; a stiff (rheological) wheel crossing a kink makes an implicit integrator (BDF) cut its step and
+refresh its Jacobian. The B-spline smooths a step over two cells (from half a cell before the last cell centre of
+the old level to half a cell after the first of the new: the same largest slope as bilinear, no kink). It does not
+interpolate (a lone rutted cell reads 3/4 of its depth at its centre, 9/16 in the plane); it changes the reading
+only, not the cells, so the mass conservation of ``record_pass`` is untouched.
+
+Outside the grid the cells are virgin: every cell beyond the grid's edge counts with the virgin value of each
+field (0 for the rut depth, the largest depth, its pressure and the shear; the terrain's k_0 for the unloading
+slope), so the reading is continuous across the grid's edge, too.
+
+Symbol table
+------------
+=========  =============  ================================================================  ====
+symbol     Python         meaning                                                           unit
+=========  =============  ================================================================  ====
+Delta      ``cell_size``  edge of a square cell                                             m
+x_i, y_j   --             cell centres (grid origin + (index + 1/2) Delta)                  m
+u          ``u``          offset from the nearest cell centre, in cells                     --
+w_k        ``weights``    B-spline weights of the three (nine in the plane) nearest cells   --
+v_ij       ``cells``      cell values of a field                                            (field's)
+=========  =============  ================================================================  ====
+
+References
+----------
+.. [1] C. de Boor, *A Practical Guide to Splines*, revised ed., Springer, 2001, Ch. IX (B-splines; the uniform
+   quadratic B-spline).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CellStencil:
+    """The nine cells a reading takes at each of N points and their weights.
+
+    Attributes
+    ----------
+    cells : ndarray of int, shape (9, N)
+        Flat indices (row-major over the grid's (n_x, n_y)) of the nine nearest cells, clamped into the grid.
+    weights : ndarray, shape (9, N)
+        Their quadratic B-spline weights; 0 for a cell beyond the grid's edge (it counts with the virgin value).
+    outside : ndarray, shape (N,)
+        The weight of the cells beyond the grid's edge, 1 - sum of ``weights`` (0 well inside the grid).
+    shape : tuple
+        The shape of the query points.
+
+    Examples
+    --------
+    On a grid's edge, half of the weight is on the virgin cells beyond it:
+
+    >>> s = cell_stencil(np.array([0.0]), np.array([0.25]), (0.0, 0.0), 0.1, (5, 5))
+    >>> s.cells.shape, float(s.outside[0]), s.shape
+    ((9, 1), 0.5, (1,))
+    """
+
+    cells: np.ndarray
+    weights: np.ndarray
+    outside: np.ndarray
+    shape: tuple
+
+
+def quadratic_bspline_weights(u):
+    r"""Weights of the three nearest cells (before, nearest, after) at the offset ``u`` from the nearest centre.
+
+    .. math::
+
+        w_{i-1} = \tfrac{1}{2}\left(\tfrac{1}{2} - u\right)^2, \quad w_i = \tfrac{3}{4} - u^2, \quad
+        w_{i+1} = \tfrac{1}{2}\left(\tfrac{1}{2} + u\right)^2
+
+    Parameters
+    ----------
+    u : ndarray
+        Offset from the nearest cell centre, in cells, in [-1/2, 1/2].
+
+    Returns
+    -------
+    ndarray, shape (3,) + u.shape
+        The weights of the cells i - 1, i, i + 1 (each in [0, 3/4], summing to 1).
+
+    Examples
+    --------
+    >>> quadratic_bspline_weights(np.array([0.0, 0.5])).tolist()
+    [[0.125, 0.0], [0.75, 0.5], [0.125, 0.5]]
+    """
+    u = np.asarray(u, dtype=float)
+    # quadratic B-spline (de Boor): the three pieces of B at the offsets u + 1, u, u - 1 from the three centres
+    return np.array([0.5 * (0.5 - u) ** 2, 0.75 - u * u, 0.5 * (0.5 + u) ** 2])
+
+
+def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
+    """The :class:`CellStencil` of the quadratic B-spline reading at the points (x, y) (arrays of one shape).
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Query points, m (same shape).
+    origin : (float, float)
+        The grid's corner (x_0, y_0), m.
+    cell_size : float
+        Delta, m.
+    n_cells : (int, int)
+        Cells along x and y, (n_x, n_y).
+
+    Examples
+    --------
+    At a cell centre well inside the grid: 3/4 of the cell itself along each axis, 1/8 of each neighbour.
+
+    >>> s = cell_stencil(np.array([0.25]), np.array([0.25]), (0.0, 0.0), 0.1, (5, 5))
+    >>> s.cells[:, 0].tolist(), np.round(s.weights[:, 0] * 64, 12).tolist(), float(s.outside[0])
+    ([6, 7, 8, 11, 12, 13, 16, 17, 18], [1.0, 6.0, 1.0, 6.0, 36.0, 6.0, 1.0, 6.0, 1.0], 0.0)
+    """
+    n = np.array([[n_cells[0]], [n_cells[1]]])
+    # fractional cell index of x and y (0 at the first cell centre), the rows of one (2, N) array
+    f = np.array([np.reshape(x, -1), np.reshape(y, -1)], dtype=float)
+    f -= np.array([[origin[0]], [origin[1]]])
+    f /= cell_size
+    f -= 0.5
+    # the nearest cell centre i (beyond the grid: the virgin cells there; clamped so that its neighbours are
+    # the virgin cells just outside) and the offset u from it
+    nearest = np.clip(np.floor(f + 0.5), -2.0, n + 1.0)
+    u = np.clip(f - nearest, -0.5, 0.5)
+    # quadratic B-spline weights of the cells i - 1, i, i + 1 along each axis, (3, 2, N)
+    w = quadratic_bspline_weights(u)
+    index = nearest.astype(int)[None] + np.array([-1, 0, 1])[:, None, None]           # (3, 2, N)
+    in_grid = (index >= 0) & (index < n[None])
+    w = np.where(in_grid, w, 0.0)
+    np.clip(index, 0, n[None] - 1, out=index)
+    # the nine cells, [a, b] = (i + a - 1, j + b - 1), their tensor-product weights w_x[a] w_y[b]
+    cells = (index[:, None, 0] * n_cells[1] + index[None, :, 1]).reshape(9, -1)
+    weights = (w[:, None, 0] * w[None, :, 1]).reshape(9, -1)
+    # the weight of the virgin cells beyond the edge (exactly 0 where all nine are in the grid)
+    outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - np.add.reduce(weights, axis=0))
+    return CellStencil(cells, weights, np.maximum(outside, 0.0), np.shape(x))
+
+
+def read_cells(cells, stencil: CellStencil, virgin, complement=None):
+    r"""The fields ``cells`` (shape (k, n_x, n_y)) read at the stencil's points: :math:`\sum w\, v` plus the virgin
+    value ``virgin`` (shape (k,)) times the weight of the cells beyond the grid's edge.
+
+    ``complement``: if given, the first field enters as ``complement - v`` (a terrain's thickness t read as the rut
+    depth H - t; exactly 0 where every cell is virgin, t = H).
+
+    Returns
+    -------
+    ndarray, shape (k,) + stencil.shape
+
+    Examples
+    --------
+    A field linear in x is read exactly, at a cell centre and between two:
+
+    >>> v = np.tile(np.arange(5.0)[:, None], (1, 5))[None]          # v_ij = i
+    >>> s = cell_stencil(np.array([0.25, 0.3]), np.array([0.25, 0.25]), (0.0, 0.0), 0.1, (5, 5))
+    >>> np.round(read_cells(v, s, np.zeros(1)), 12).tolist()
+    [[2.0, 2.5]]
+    """
+    taken = cells.reshape(cells.shape[0], -1)[:, stencil.cells]                # (k, 9, N)
+    if complement is not None:
+        np.subtract(complement, taken[0], out=taken[0])
+    taken *= stencil.weights
+    # f = sum_ij v_ij B_i B_j, the cells beyond the edge at their virgin value
+    read = np.add.reduce(taken, axis=1)
+    read += np.asarray(virgin, dtype=float)[:, None] * stencil.outside
+    return read.reshape((cells.shape[0],) + stencil.shape)
