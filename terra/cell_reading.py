@@ -62,6 +62,10 @@ from dataclasses import dataclass
 import numpy as np
 
 
+#: the offsets of the three cells a reading takes along an axis from the nearest one, shaped (3, 1, 1)
+_NEIGHBOURS = np.array([-1, 0, 1])[:, None, None]
+
+
 @dataclass(frozen=True)
 class CellStencil:
     """The nine cells a reading takes at each of N points and their weights.
@@ -143,27 +147,37 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     ([6, 7, 8, 11, 12, 13, 16, 17, 18], [1.0, 6.0, 1.0, 6.0, 36.0, 6.0, 1.0, 6.0, 1.0], 0.0)
     """
     n = np.array([[n_cells[0]], [n_cells[1]]])
-    # fractional cell index of x and y (0 at the first cell centre), the rows of one (2, N) array
+    # position of x and y in cells from the grid's corner (cell k spans [k, k + 1), its centre at k + 1/2), the
+    # rows of one (2, N) array; beyond two cells outside the grid every cell the reading takes is virgin
     f = np.array([np.reshape(x, -1), np.reshape(y, -1)], dtype=float)
     f -= np.array([[origin[0]], [origin[1]]])
-    f /= cell_size
-    f -= 0.5
-    # the nearest cell centre i (beyond the grid: the virgin cells there; clamped so that its neighbours are
-    # the virgin cells just outside) and the offset u from it
-    nearest = np.clip(np.floor(f + 0.5), -2.0, n + 1.0)
-    u = np.clip(f - nearest, -0.5, 0.5)
-    # quadratic B-spline weights of the cells i - 1, i, i + 1 along each axis, (3, 2, N)
-    w = quadratic_bspline_weights(u)
-    index = nearest.astype(int)[None] + np.array([-1, 0, 1])[:, None, None]           # (3, 2, N)
-    in_grid = (index >= 0) & (index < n[None])
-    w = np.where(in_grid, w, 0.0)
-    np.clip(index, 0, n[None] - 1, out=index)
+    f *= 1.0 / cell_size
+    np.maximum(f, -2.0, out=f)
+    np.minimum(f, n + 1.5, out=f)
+    # the nearest cell centre i and g = u + 1/2 in [0, 1), u the offset from it
+    nearest = np.floor(f)
+    g = f - nearest
+    h = 1.0 - g
+    # quadratic B-spline weights of the cells i - 1, i, i + 1 along each axis, (3, 2, N), with u = g - 1/2:
+    # (1/2 - u)^2 / 2 = h^2 / 2, 3/4 - u^2 = 1/2 + g h, (1/2 + u)^2 / 2 = g^2 / 2
+    w = np.array([0.5 * h * h, 0.5 + g * h, 0.5 * g * g])
+    index = nearest.astype(int)[None] + _NEIGHBOURS                                     # (3, 2, N)
+    inside = bool(nearest.min() >= 1.0) and bool((n - 2 - nearest).min() >= 0.0)
+    if not inside:
+        # near or beyond the grid's edge: the cells beyond it weigh 0 here (they count with the virgin value)
+        in_grid = (index >= 0) & (index < n[None])
+        w = np.where(in_grid, w, 0.0)
+        np.clip(index, 0, n[None] - 1, out=index)
     # the nine cells, [a, b] = (i + a - 1, j + b - 1), their tensor-product weights w_x[a] w_y[b]
     cells = (index[:, None, 0] * n_cells[1] + index[None, :, 1]).reshape(9, -1)
     weights = (w[:, None, 0] * w[None, :, 1]).reshape(9, -1)
     # the weight of the virgin cells beyond the edge (exactly 0 where all nine are in the grid)
-    outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - np.add.reduce(weights, axis=0))
-    return CellStencil(cells, weights, np.maximum(outside, 0.0), np.shape(x))
+    if inside:
+        outside = np.zeros(weights.shape[1])
+    else:
+        outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - np.add.reduce(weights, axis=0))
+        np.maximum(outside, 0.0, out=outside)
+    return CellStencil(cells, weights, outside, np.shape(x))
 
 
 def read_cells(cells, stencil: CellStencil, virgin, complement=None):
