@@ -160,32 +160,20 @@ class TiltTable:
 
 @dataclass(frozen=True)
 class Ramp:
-    r"""The factor on the drive command: 0 until ``start``, rising to 1 over ``duration`` s along the C^1
-    smoothstep (this project's ramp law):
-
-    .. math:: \rho(t) = 3 s^2 - 2 s^3, \qquad s = \min(1, \max(0, (t - t_d) / T))
-
-    with t_d = ``start``, T = ``duration``. Its slope is 0 at both ends (at most 3 / (2 T), half way) and it
-    covers the same commanded travel as the linear ramp s (both integrate to T / 2), so every figure taken after
-    the ramp keeps its commanded distance. Why not the linear ramp s: its slope jumps at t_d and t_d + T, a kink in
-    the drive torques that the stiff solver (BDF) met with short steps and fresh Jacobians (MER flat on dry sand,
-    rheological soil, 20 s: 3866 right-hand sides with the linear ramp, 3491 with this one).
+    """The factor on the drive command: 0 until ``start``, rising linearly to 1 over ``duration`` s.
 
     Examples
     --------
     >>> ramp = Ramp(1.0, 1.0)
-    >>> ramp(0.5), ramp(1.5), ramp(3.0), ramp(1.25)
-    (0.0, 0.5, 1.0, 0.15625)
+    >>> ramp(0.5), ramp(1.5), ramp(3.0)
+    (0.0, 0.5, 1.0)
     """
 
     start: float
     duration: float
 
     def __call__(self, t: float) -> float:
-        s = min(1.0, max(0.0, (t - self.start) / self.duration))
-        # smoothstep: rho = 3 s^2 - 2 s^3 (zero slope at s = 0 and s = 1)
-        rho = s * s * (3.0 - 2.0 * s)
-        return rho
+        return min(1.0, max(0.0, (t - self.start) / self.duration))
 
 
 @dataclass(frozen=True)
