@@ -277,7 +277,7 @@ def loop_figure(result, curves: Curves, path=None) -> str:
         y = _UNIT[c] * s.columns[c]
         left, right = axes[row, 0], axes[row, 1]
         left.plot(a, y, "ks", ms=5, label="data")
-        left.plot(grid, _UNIT[c] * curves.baseline[c], "-", color="tab:blue", label=f"baseline ({result.baseline.name})")
+        left.plot(grid, _UNIT[c] * curves.baseline[c], "-", color="tab:blue", label="baseline")
         if result.effects_added:
             left.plot(grid, _UNIT[c] * curves.final[c], "-", color="tab:red", label=f"final ({result.final.name})")
         if indicated is not None:
