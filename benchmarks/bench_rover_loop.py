@@ -138,6 +138,9 @@ def run_case(hidden: str, seed: int, paired_test: str = "sign_flip", slopes: int
             "max_effects": max_effects,
             # the effect the last step indicates (fails (b) alone, the largest gain; validation.rover_indication)
             "indicated": None if ind is None else ind.effect,
+            # the diagnosis of the held-out residuals (validation.rover_diagnosis): the structured pairs
+            "structured_baseline": [f"{t.channel}~{t.covariate}" for t in r.baseline_diagnosis if t.structured],
+            "structured_final": [f"{t.channel}~{t.covariate}" for t in r.final_diagnosis if t.structured],
             # every greedy step's verdicts (the first is "verdicts" above)
             "step_verdicts": [{t.effect: t.reason for t in step.trials} for step in r.steps]}
 

@@ -193,8 +193,9 @@ def _loop(ctx, say):
     from validation.rover_level_loop import REPORT_BUDGET, dynamic_check, scarecrow_loop
     from validation.rover_indication import indication, no_indication_reason
     from validation.rover_loop import power_note
-    from validation.rover_loop_report import (candidates_rows, candidates_table, interval95, loop_curves,
-                                              loop_figure, rms_all)
+    from validation.rover_diagnosis import structured_pairs
+    from validation.rover_loop_report import (candidates_rows, candidates_table, diagnosis_tables, interval95,
+                                              loop_curves, loop_figure, rms_all)
 
     say("validate: rover level, the rover loop on the Scarecrow file")
     r = scarecrow_loop(ctx.get("workers"), say)
@@ -215,6 +216,9 @@ def _loop(ctx, say):
             "baseline_n_starts": r.baseline_fit.convergence.n_starts,
             "candidates": [dict(zip(("step", "candidate", "fitted", "held_out_gain", "paired_p", "lr_p",
                                      "delta_aic", "verdict"), row)) for row in candidates_rows(r)],
+            "diagnosis": [t.as_dict() for t in r.baseline_diagnosis],
+            "diagnosis_final": [t.as_dict() for t in r.final_diagnosis],
+            "unexplained": structured_pairs(r.final_diagnosis),
             "runtime_s": r.runtime_s}
     added = ", ".join(r.effects_added) or "none"
     parts = [H.paragraph(
@@ -227,7 +231,7 @@ def _loop(ctx, say):
         f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s). Indicated, not established: "
         + (f"none ({data['indicated_reason']})." if ind is None else f"{ind.finding()}.")
         + ("" if data["power_note"] is None else f" Note: {data['power_note']}.")),
-             loop_figure(r, loop_curves(r)), candidates_table(r)]
+             loop_figure(r, loop_curves(r)), candidates_table(r), *diagnosis_tables(r)]
     if not ctx.get("dynamic"):
         data["dynamic_check"] = None
         return parts + [H.notice("The dynamic check of the loop's verdict was left out (--no-dynamic).")], data

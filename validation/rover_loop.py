@@ -72,6 +72,7 @@ from validation.acceptance import delta_aic, describe, judge, judge_full_fit, li
 from validation.fitting import PENALTY, Budget, residual_vector
 from validation.multistart import FitJob, fit_many, starts_for
 from validation.parallel import make_executor
+from validation.rover_diagnosis import rover_diagnosis
 from validation.rover_loop_model import EFFECTS, RoverSlipModel
 # the setup (data checked, channels, folds) lives in its own module; its names stay importable from here
 from validation.rover_loop_setup import (BASELINE_SOBOL, CHANNEL, FOLDS, MIN_TRAIN, SCHEMES, SLIP_SCALE,  # noqa: F401
@@ -267,6 +268,16 @@ class RoverLoopResult:
     def effects_added(self) -> tuple:
         """The accepted effects, in order."""
         return self.final.effects
+
+    @property
+    def baseline_diagnosis(self) -> list:
+        """:func:`validation.rover_diagnosis.rover_diagnosis` of the baseline's held-out residuals."""
+        return rover_diagnosis(self.setup, self.baseline_held_out)
+
+    @property
+    def final_diagnosis(self) -> list:
+        """The same diagnosis of the final model's held-out residuals."""
+        return rover_diagnosis(self.setup, self.final_held_out)
 
     def __repr__(self):
         return (f"RoverLoopResult({self.setup.rover}, effects {list(self.effects_added)}, held-out RMS slip "

@@ -16,12 +16,14 @@ import numpy as np
 from rovers import strict_json
 from validation import html as H
 from validation.acceptance import delta_aic
+from validation.loop_report import diagnosis_table
+from validation.rover_diagnosis import structured_pairs
 from validation.rover_indication import fails_paired_test_alone, indication, no_indication_reason
 from validation.rover_loop import POWER_SLOPES, SLIP_SCALE, power_note
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
 
-__all__ = ["CURVE_POINTS", "Curves", "loop_curves", "rms_all", "rover_loop_document", "candidates_rows", "candidates_table",
-           "loop_figure", "write_rover_loop_report", "interval95"]
+__all__ = ["CURVE_POINTS", "Curves", "loop_curves", "rms_all", "rover_loop_document", "candidates_rows",
+           "candidates_table", "diagnosis_tables", "loop_figure", "write_rover_loop_report", "interval95"]
 
 #: slopes of the plotted curves
 CURVE_POINTS = 40
@@ -201,6 +203,10 @@ def rover_loop_document(result, curves: Curves) -> dict:
         "baseline": _fit_record(result.baseline, result.baseline_fit, result.baseline_held_out, s.scales),
         "final": _fit_record(result.final, result.final_fit, result.final_held_out, s.scales),
         "effects_added": list(result.effects_added),
+        # validation.diagnosis on the held-out residuals (reported, not a gate: validation.rover_diagnosis)
+        "diagnosis": [t.as_dict() for t in result.baseline_diagnosis],
+        "diagnosis_final": [t.as_dict() for t in result.final_diagnosis],
+        "unexplained": structured_pairs(result.final_diagnosis),
         "steps": [{"model": st.model, "added": st.added, "trials": [_trial_record(t) for t in st.trials]}
                   for st in result.steps],
         "curves": {"slope_deg": deg(curves.slope), **{f"baseline_{c}": v for c, v in curves.baseline.items()},
@@ -254,6 +260,23 @@ def candidates_table(result) -> str:
                    f"and {rule.test_name} p < {rule.alpha} (paired, per slope) on the held-out slopes "
                    f"({result.setup.description}), LR p < {rule.alpha} and Delta AIC < 0 on the full-data fits; "
                    "empty cells: not held out.")
+
+
+def diagnosis_tables(result) -> list:
+    """The diagnosis tables (:func:`validation.loop_report.diagnosis_table`) of the baseline's held-out residuals
+    and, when an effect was added, of the final model's.
+
+    Examples
+    --------
+    >>> len(diagnosis_tables(r))                                             # doctest: +SKIP
+    1
+    """
+    what = (f"bias t test and a polynomial trend in the slope (F test), Holm-adjusted at alpha = "
+            f"{result.setup.rule.alpha}; reported, not a gate: every candidate is tried and the rule decides")
+    out = [diagnosis_table(result.baseline_diagnosis, f"Diagnosis of the baseline's held-out residuals ({what}).")]
+    if result.effects_added:
+        out.append(diagnosis_table(result.final_diagnosis, "Diagnosis of the final model's held-out residuals."))
+    return out
 
 
 _LABEL = {"slip": "travel slip [-]", "sinkage": "mean wheel sinkage [mm]"}
@@ -352,6 +375,7 @@ def write_rover_loop_report(result, out_dir) -> dict:
     paths = {"loop.json": os.path.join(out_dir, "loop.json"), "report.html": os.path.join(out_dir, "report.html")}
     strict_json.write_json(paths["loop.json"], plain, indent=1, reasons=_reasons(plain, found))
     parts = [H.paragraph(_summary(result)), loop_figure(result, curves), candidates_table(result),
+             *diagnosis_tables(result),
              H.paragraph(f"Held-out scheme: {result.setup.description}. Reference of each candidate, fold by fold: "
                          "the better of the current model's fit and its refit from the candidate's optimum with the "
                          "effect at its null.")]

@@ -347,6 +347,12 @@ def test_greedy_adds_the_largest_gain_then_tries_the_rest(monkeypatch, tmp_path)
     assert doc["indicated"] is None and doc["null_reasons"]["indicated"].startswith("no candidate of the last step")
     html = open(paths["report.html"], encoding="utf-8").read()
     assert "<img" in html and "slip_sinkage" in html and "sign-flip p" in html
+    # the diagnosis of the held-out residuals (the stand-in predicts 0: the residual is the measured slip, which
+    # grows with the slope): baseline and final, in loop.json and the report
+    assert [(d["channel"], d["covariate"]) for d in doc["diagnosis"]] == [("slip", "constant"), ("slip", "slope")]
+    assert all(d["structured"] for d in doc["diagnosis"])
+    assert doc["unexplained"][0]["covariate"] in ("constant", "slope")
+    assert "Diagnosis of the baseline&#x27;s held-out residuals" in html and "Diagnosis of the final model" in html
     # 18 slopes: the verdicts carry the caveat on their power, in the JSON and in the report
     assert doc["power_note"].startswith("18 slopes: a candidate not accepted is not shown absent")
     assert "Note: 18 slopes" in html
@@ -378,7 +384,8 @@ def test_a_gain_carried_by_three_slopes_is_indicated_not_added(monkeypatch, tmp_
         assert "Indicated, not established: slip_sinkage" in html
         assert "indicated, not established (fails (b) alone); rejected: (b)" in html
         # its curve beside the baseline's (the candidate's full-data fit, not added to the final model)
-        assert len(doc["curves"]["indicated_slip"]) == 6 and doc["curves"]["final_slip"] == doc["curves"]["baseline_slip"]
+        assert len(doc["curves"]["indicated_slip"]) == 6
+        assert doc["curves"]["final_slip"] == doc["curves"]["baseline_slip"]
         assert "the indicated slip_sinkage, not added" in html
     else:
         assert doc["indicated"] is None and "indicated" in doc["null_reasons"]
@@ -398,6 +405,27 @@ def test_an_accepted_effect_leaves_nothing_indicated(monkeypatch):
     r, _ = _run(monkeypatch, _FULL, {"baseline": np.ones(16), "baseline + slip_sinkage": np.full(16, 0.5)})
     assert r.effects_added == ("slip_sinkage",) and rover_indication.indication(r) is None
     assert rover_indication.no_indication_reason(r).startswith("the last step added an effect")
+
+
+def test_the_diagnosis_is_validation_diagnosis_on_the_held_out_residuals_at_the_rules_alpha():
+    from validation.diagnosis import diagnose
+    from validation.rover_diagnosis import held_out_residuals, rover_diagnosis
+    s = rover_loop_setup(scarecrow_data()[0])
+    rng = np.random.default_rng(4)
+    slip = s.columns["slip"][s.held]
+    # a held-out prediction off by a trend in the slope plus noise: e = measured - predicted
+    ho = HeldOut((None,), s.held, {"slip": slip - 0.004 * np.linspace(-1, 1, 16) ** 2
+                                   - 0.003 * rng.standard_normal(16)}, {"slip": np.ones(16)}, s.scales)
+    e = held_out_residuals(s, ho)["slip"]
+    assert np.allclose(e, slip - ho.predicted["slip"], rtol=0, atol=1e-15)
+    tests = rover_diagnosis(s, ho)
+    direct = diagnose({"slip": e}, {"slope": s.columns["slope"][s.held]}, 0.01)
+    assert [(t.covariate, t.p_adjusted) for t in tests] == [(t.covariate, t.p_adjusted) for t in direct]
+    # the rule's alpha is the diagnosis's: an adjusted p between two alphas flips the verdict
+    p = next(t.p_adjusted for t in tests if t.covariate == "slope")
+    above, below = (rover_loop_setup(scarecrow_data()[0], alpha=a) for a in (min(0.5, 1.5 * p), 0.5 * p))
+    assert next(t for t in rover_diagnosis(above, ho) if t.covariate == "slope").structured
+    assert not next(t for t in rover_diagnosis(below, ho) if t.covariate == "slope").structured
 
 
 def test_the_power_note_threshold_is_pinned_on_both_sides():
