@@ -31,7 +31,7 @@ import numpy as np
 
 from validation.diagnosis import StructureTest, diagnose
 
-__all__ = ["held_out_residuals", "rover_diagnosis", "structured_pairs"]
+__all__ = ["held_out_residuals", "rover_diagnosis", "structured_pairs", "unexplained_sentence"]
 
 
 def held_out_residuals(setup, held_out) -> dict:
@@ -88,3 +88,22 @@ def structured_pairs(tests) -> list:
     [{'channel': 'slip', 'covariate': 'slope'}]
     """
     return [{"channel": t.channel, "covariate": t.covariate} for t in tests if t.structured]
+
+
+def unexplained_sentence(tests) -> str:
+    """The report's words for the structure left in the final model's held-out residuals.
+
+    Examples
+    --------
+    >>> s = unexplained_sentence([StructureTest("slip", "slope", "F(3,12)", 11.5, 7.7e-4, 1.5e-3, True)])
+    >>> s.split(": ", 1)[1]
+    'slip against slope (F(3,12), Holm p = 0.0015)'
+    >>> unexplained_sentence([StructureTest("slip", "slope", "F(3,12)", 1.0, 0.4, 0.8, False)])
+    "no structure left in the final model's held-out residuals (Holm-adjusted p >= alpha)"
+    """
+    left = [t for t in tests if t.structured]
+    if not left:
+        return "no structure left in the final model's held-out residuals (Holm-adjusted p >= alpha)"
+    what = ", ".join(f"{t.channel} {'bias' if t.covariate == 'constant' else 'against ' + t.covariate} "
+                     f"({t.test}, Holm p = {t.p_adjusted:.2g})" for t in left)
+    return f"structure left in the final model's held-out residuals: {what}"

@@ -193,7 +193,7 @@ def _loop(ctx, say):
     from validation.rover_level_loop import REPORT_BUDGET, dynamic_check, scarecrow_loop
     from validation.rover_indication import indication, no_indication_reason
     from validation.rover_loop import power_note
-    from validation.rover_diagnosis import structured_pairs
+    from validation.rover_diagnosis import structured_pairs, unexplained_sentence
     from validation.rover_loop_report import (candidates_rows, candidates_table, diagnosis_tables, interval95,
                                               loop_curves, loop_figure, rms_all)
 
@@ -230,6 +230,7 @@ def _loop(ctx, say):
         f"{r.final_held_out.rms_slip:.4f}; fitted on all slopes {data['rms_slip_all']['baseline']:.4f} -> "
         f"{data['rms_slip_all']['final']:.4f} ({r.runtime_s:.0f} s). Indicated, not established: "
         + (f"none ({data['indicated_reason']})." if ind is None else f"{ind.finding()}.")
+        + f" The diagnosis: {unexplained_sentence(r.final_diagnosis)}."
         + ("" if data["power_note"] is None else f" Note: {data['power_note']}.")),
              loop_figure(r, loop_curves(r)), candidates_table(r), *diagnosis_tables(r)]
     if not ctx.get("dynamic"):

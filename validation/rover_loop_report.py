@@ -17,7 +17,7 @@ from rovers import strict_json
 from validation import html as H
 from validation.acceptance import delta_aic
 from validation.loop_report import diagnosis_table
-from validation.rover_diagnosis import structured_pairs
+from validation.rover_diagnosis import structured_pairs, unexplained_sentence
 from validation.rover_indication import fails_paired_test_alone, indication, no_indication_reason
 from validation.rover_loop import POWER_SLOPES, SLIP_SCALE, power_note
 from validation.rover_loop_model import EFFECTS, PITCH_STEPS
@@ -355,6 +355,8 @@ def _summary(result) -> str:
     ind = indication(result)
     if ind is not None:
         text += f" {ind.sentence()[0].upper()}{ind.sentence()[1:]}."
+    left = unexplained_sentence(result.final_diagnosis)
+    text += f" {left[0].upper()}{left[1:]}."
     note = power_note(int(s.columns["slip"].size))
     text += f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
     return text + ("" if note is None else f" Note: {note}.")
