@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 
 from rovers.outdir import open_output_dir
+from validation.rover_diagnosis import unexplained_sentence
 from validation.rover_indication import indication
 from validation.rover_loop import FOLDS, rover_loop_setup, run_rover_loop
 from validation.rover_loop_report import write_rover_loop_report
@@ -58,6 +59,7 @@ def run_rover_level(args, say) -> int:
     ind = indication(result)
     if ind is not None:
         say(f"loop (rover level): {ind.sentence()}")
+    say(f"loop (rover level): {unexplained_sentence(result.final_diagnosis)}")
     say(f"loop (rover level): effects added {list(result.effects_added) or 'none'}; held-out RMS slip "
         f"{result.baseline_held_out.rms_slip:.4f} -> {result.final_held_out.rms_slip:.4f}; wrote "
         f"{paths['loop.json']} and {paths['report.html']} ({result.runtime_s:.1f} s)")
