@@ -3,7 +3,7 @@
 * a name of terra's soil library (:func:`terra.soils.names`, e.g. ``dry_sand``);
 * a TYDEX file (``.tdx``, ``.tyd``) whose CONSTANTS give the terrain parameters, as the seed paper's user tyre
   routine reads them (KC, KPHI, SINKEXP, COHESION, FRICANGL [deg], SHEARMOD, optionally WRA0, WRA1;
-  :func:`terra.tydex.soil_from_constants`);
+  :func:`terra.tydex_constants.soil_from_constants`);
 * a soil file (TOML, ``format = "rovermob soil"``, version 1; docs/rovers.md "Soil files"): every number with
   its unit, e.g. ``k_phi = "1528430 N/m^(n+2)"``, ``phi = "28 deg"``, ``c = "1.04 kPa"``, ``K = "20 mm"``;
   ``n``, ``a_0``, ``a_1`` plain numbers (``a_0``, ``a_1`` optional: terra's Wong & Reece values for sands).
@@ -29,7 +29,8 @@ from dataclasses import dataclass
 
 from terra import soils
 from terra.parameters import Soil
-from terra.tydex import TydexError, read_tydex, soil_from_constants
+from terra.tydex import TydexError, read_tydex
+from terra.tydex_constants import soil_from_constants
 
 from rovers.description import DescriptionError
 from rovers.units import example, parse_quantity

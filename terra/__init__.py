@@ -27,6 +27,7 @@ paper), the tractive prediction module, and rigid-ground friction. One module pe
 - :mod:`terra.batch_contact` — the same contact laws fused into one pass over k wheels (the rover's hot path)
 - :mod:`terra.rigid_contact` — rigid ground for the interface (penalty normal force, μ–slip curve)
 - :mod:`terra.tydex` — TYDEX 1.3 files
+- :mod:`terra.tydex_constants` — the project's TYDEX CONSTANTS: Wheel, Soil, RheologicalSoil in and out of a file
 
 Examples
 --------
@@ -39,9 +40,9 @@ from terra import soils, wheels  # noqa: I001  (the law modules below need the p
 from terra.contact import ContactForces, contact_forces
 from terra.parameters import Soil, Wheel
 from terra.steady_state import SteadyState, steady_state, tpm
-from terra import interface, lateral, multipass, rheology, terrain, tydex
+from terra import interface, lateral, multipass, rheology, terrain, tydex, tydex_constants
 from terra import batch_contact, protocol, rigid_contact
 
 __all__ = ["Soil", "Wheel", "soils", "wheels", "steady_state", "tpm", "SteadyState", "contact_forces",
            "ContactForces", "interface", "lateral", "multipass", "rheology", "terrain", "tydex", "batch_contact",
-           "protocol", "rigid_contact"]
+           "protocol", "rigid_contact", "tydex_constants"]

@@ -23,6 +23,8 @@ TRAJVELW  ``velocity``         travel velocity                             m/s
 """
 from __future__ import annotations
 
+from terra.tydex_constants import soil_from_constants
+
 #: TYDEX channel -> SI name, in order of preference (first present wins)
 CHANNEL_MAP = {
     "slip": ("LONGSLIP",), "normal_load": ("FZW", "FZH"), "drawbar_pull": ("DBPULL", "FXH", "FXW"),
@@ -45,9 +47,9 @@ def read_tydex_measured(path):
     Examples
     --------
     >>> import os, tempfile, terra
-    >>> from terra import tydex
-    >>> t = tydex.measurement_file({"LONGSLIP": ("%", [10.0, 30.0]), "FZW": ("N", [60.0, 60.0]),
-    ...                             "SINKAGE": ("m", [0.01, 0.012])}, terra.wheels.MER, terra.soils.get("dry_sand"))
+    >>> from terra import tydex, tydex_constants
+    >>> t = tydex_constants.measurement_file({"LONGSLIP": ("%", [10.0, 30.0]), "FZW": ("N", [60.0, 60.0]),
+    ...                                       "SINKAGE": ("m", [0.01, 0.012])}, terra.wheels.MER, terra.soils.get("dry_sand"))
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     path = os.path.join(tmp, "t.tdx")
     ...     tydex.write_tydex(path, t)
@@ -147,7 +149,7 @@ def _metadata(tdx, tydex) -> dict:
     if number("GROUSNUM") is not None:
         md["grouser_count"] = int(round(number("GROUSNUM")))
     try:
-        md["soil_parameters"] = tydex.soil_from_constants(tdx)
+        md["soil_parameters"] = soil_from_constants(tdx)
     except (KeyError, TypeError, ValueError):
         pass
     return md

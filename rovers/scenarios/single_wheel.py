@@ -27,6 +27,7 @@ from terra.interface import RheologicalContact, SoftSoilContact
 from terra.multipass import RepetitiveLoading
 from terra.rheology import fit_to_bekker, quasi_static_pressure
 from terra.terrain import DeformableTerrain, FlatSurface, Terrain
+from terra.tydex_constants import measurement_file, wheel_from_constants
 
 from rovers.rover_file import SHIPPED, load_description
 from rovers.scenarios.single_wheel_bed import (COLUMNS, GRAVITY, MIN_RELAXATION_TIME, STEADY_WINDOW,  # noqa: F401
@@ -162,7 +163,7 @@ def _wheel(text):
         return terra.wheels.get(name), DEFAULT_INERTIA
     if os.path.isfile(name):
         try:
-            return tydex.wheel_from_constants(tydex.read_tydex(name)), DEFAULT_INERTIA
+            return wheel_from_constants(tydex.read_tydex(name)), DEFAULT_INERTIA
         except KeyError:
             raise ValueError(f"--wheel {name}: the TYDEX CONSTANTS need WHEELRAD and WHEELWID for a wheel") from None
         except (tydex.TydexError, OSError, UnicodeDecodeError) as exc:
@@ -265,10 +266,10 @@ def _simulate_and_write(args, bed, terrain, pressure, tpm, out_dir) -> int:
         w.writerow(COLUMNS)
         for k in range(len(columns["t_s"])):
             w.writerow([f"{columns[c][k]:.9g}" for c in COLUMNS])
-    tdx = tydex.measurement_file({ch: (unit, columns[col]) for col, (ch, unit) in TYDEX_CHANNELS.items()},
-                                 bed.wheel, bed.soil, getattr(bed.contact, "rheology", None),
-                                 measid=f"single-wheel {args.soil} {bed.load:g} N {bed.torque:g} N m",
-                                 comments=(f"rovermob simulate single-wheel, model {args.model}: {res.message}",))
+    tdx = measurement_file({ch: (unit, columns[col]) for col, (ch, unit) in TYDEX_CHANNELS.items()},
+                           bed.wheel, bed.soil, getattr(bed.contact, "rheology", None),
+                           measid=f"single-wheel {args.soil} {bed.load:g} N {bed.torque:g} N m",
+                           comments=(f"rovermob simulate single-wheel, model {args.model}: {res.message}",))
     tydex.write_tydex(out_dir / "timeseries.tdx", tdx)
     plots = _plots(columns, out_dir) if len(columns["t_s"]) else []
     t_end = float(args.duration) if res.status == 0 else (float(res.t[-1]) if len(res.t) else 0.0)

@@ -82,12 +82,12 @@ def test_the_wheel_comes_from_terra_or_from_a_rover_description(wheel, grousers,
 
 
 def test_a_tydex_wheel_and_a_tydex_soil(tmp_path):
-    from terra import tydex
+    from terra import tydex, tydex_constants
 
     w = terra.Wheel(radius=0.1, width=0.08, grouser_count=12, grouser_height=0.005)
     soil = terra.soils.get("lunar_nominal")
-    tydex.write_tydex(tmp_path / "wheel.tdx", tydex.TydexFile(constants=tydex.wheel_constants(w)))
-    tydex.write_tydex(tmp_path / "soil.tdx", tydex.TydexFile(constants=tydex.soil_constants(soil)))
+    tydex.write_tydex(tmp_path / "wheel.tdx", tydex.TydexFile(constants=tydex_constants.wheel_constants(w)))
+    tydex.write_tydex(tmp_path / "soil.tdx", tydex.TydexFile(constants=tydex_constants.soil_constants(soil)))
     parser = argparse.ArgumentParser()
     sw.add_arguments(parser)
     bed, _, _ = sw.build(parser.parse_args(["--wheel", str(tmp_path / "wheel.tdx"), "--soil",

@@ -7,9 +7,10 @@ from hypothesis import given, settings, strategies as st
 
 import terra
 from terra.rheology import RheologicalSoil
-from terra.tydex import (TydexChannel, TydexEntry, TydexError, TydexFile, format_tydex, measurement_file,
-                         parse_tydex, read_tydex, rheology_from_constants, soil_constants, soil_from_constants,
-                         wheel_from_constants, write_tydex)
+from terra.tydex import (TydexChannel, TydexEntry, TydexError, TydexFile, format_tydex, parse_tydex, read_tydex,
+                         write_tydex)
+from terra.tydex_constants import (measurement_file, rheology_from_constants, soil_constants, soil_from_constants,
+                                   wheel_from_constants)
 
 NAMES = ["LONGSLIP", "FZW", "FXW", "SINKAGE", "DBPULL", "WHTORQUE", "SLIPANGL", "TRAJVELW"]
 UNITS = ["-", "%", "N", "kN", "m", "mm", "deg", "N m"]

@@ -6,13 +6,14 @@ import pytest
 import terra
 
 tydex = pytest.importorskip("terra.tydex")
+tydex_constants = pytest.importorskip("terra.tydex_constants")
 
 from validation.measured import read_measured  # noqa: E402
 from validation.synthetic import synthetic_data  # noqa: E402
 
 
 def _write(tmp_path, columns, name="m.tdx"):
-    t = tydex.measurement_file(columns, terra.wheels.MER, terra.soils.get("dry_sand"))
+    t = tydex_constants.measurement_file(columns, terra.wheels.MER, terra.soils.get("dry_sand"))
     # descriptions cut to the 29 characters the fixed-column writer accepts (PASSINDX's is longer in terra.tydex)
     t = dataclasses.replace(t, channels=tuple(dataclasses.replace(ch, description=ch.description[:29])
                                               for ch in t.channels))
