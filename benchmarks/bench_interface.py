@@ -125,7 +125,10 @@ def build_cases(package):
                                                    [0, 0.4, 0]), ruts, 0.12)
     P_ruts = P.copy()
     P_ruts[:, 2] -= ruts.rut_depth(x, y)            # same sinkage below the rutted surface
-    fit = sub["rheology"].fit_to_bekker(soil, wheel.width, (0.002, 0.05), 2e8, 1e-2)
+    # fit_to_bekker is in terra.rheology_fit (in terra.rheology in a baseline from before the split)
+    fitting = sub["rheology"] if hasattr(sub["rheology"], "fit_to_bekker") else \
+        importlib.import_module(f"{package.__name__}.rheology_fit")
+    fit = fitting.fit_to_bekker(soil, wheel.width, (0.002, 0.05), 2e8, 1e-2)
     soft, rheological = interface.SoftSoilContact, interface.RheologicalContact
     cases = {
         "SoftSoilContact, flat, no side force": (soft(wheel, None, 2000.0, 5e-3, 0.0), flat, P),

@@ -54,7 +54,8 @@ import numpy as np
 from terra.interface import RheologicalContact, RigidGroundContact, SoftSoilContact, WheelState
 from terra.lateral import LateralSoil
 from terra.multipass import RepetitiveLoading
-from terra.rheology import fit_to_bekker, quasi_static_pressure
+from terra.rheology_curves import quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 from terra.rigid_ground import METAL_ON_ROCK, SURFACES, BurckhardtCurve, CoulombCurve
 from terra.terrain import DeformableTerrain
 

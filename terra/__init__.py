@@ -19,6 +19,8 @@ paper), the tractive prediction module, and rigid-ground friction. One module pe
 - :mod:`terra.steady_state` — load-carrying entry angle, TPM
 - :mod:`terra.rigid_ground` — μ–slip curve (Fig. 3)
 - :mod:`terra.rheology` — the rheological (elasto-plastic, viscous) soil, Eqs. 18–24
+- :mod:`terra.rheology_curves` — its loading curves: closed form Eq. 22, quasi-static, steady rolling
+- :mod:`terra.rheology_fit` — the rheological soil fitted to Bekker's Eq. 1
 - :mod:`terra.multipass` — Wong's unloading–reloading relation, rut depth
 - :mod:`terra.lateral` — side force at a slip angle (Ishigami et al. 2007)
 - :mod:`terra.terrain` — terrain shapes and the deformable terrain with ruts
@@ -40,9 +42,10 @@ from terra import soils, wheels  # noqa: I001  (the law modules below need the p
 from terra.contact import ContactForces, contact_forces
 from terra.parameters import Soil, Wheel
 from terra.steady_state import SteadyState, steady_state, tpm
-from terra import interface, lateral, multipass, rheology, terrain, tydex, tydex_constants
+from terra import interface, lateral, multipass, rheology, rheology_curves, rheology_fit, terrain
+from terra import tydex, tydex_constants
 from terra import batch_contact, protocol, rigid_contact
 
 __all__ = ["Soil", "Wheel", "soils", "wheels", "steady_state", "tpm", "SteadyState", "contact_forces",
-           "ContactForces", "interface", "lateral", "multipass", "rheology", "terrain", "tydex", "batch_contact",
-           "protocol", "rigid_contact", "tydex_constants"]
+           "ContactForces", "interface", "lateral", "multipass", "rheology", "rheology_curves", "rheology_fit",
+           "terrain", "tydex", "batch_contact", "protocol", "rigid_contact", "tydex_constants"]

@@ -76,7 +76,8 @@ from terra.lateral import LateralSoil
 from terra.multipass import RepetitiveLoading, reloading_pressure
 from terra.protocol import ContactOutputs, ContactParts, GroundContact, StateLayout, WheelState  # noqa: F401
 from terra.quadrature import KinkedLaw
-from terra.rheology import RheologicalSoil, element_response, fresh_state, quasi_static_pressure
+from terra.rheology import RheologicalSoil, element_response, fresh_state
+from terra.rheology_curves import quasi_static_pressure
 from terra.rigid_contact import RigidGroundContact  # noqa: F401  (re-exported: one model per module)
 from terra.transient_shear import deflection_rate, relaxation_length, rim_speed_scale, transient_slip_ratio
 
@@ -104,7 +105,7 @@ class _SoilResult:
 
 
 def _quasi_static_curve(rheology: RheologicalSoil):
-    """The quasi-static curve p_qs(z) of ``rheology`` (:func:`terra.rheology.quasi_static_pressure`, the same
+    """The quasi-static curve p_qs(z) of ``rheology`` (:func:`terra.rheology_curves.quasi_static_pressure`, the same
     numbers) as a function of z alone, for the contact's hot path: with mu_p <= 0 the curve is <= 0 wherever
     z <= 0, so the clamp at 0 alone is the law there (no mask).
 
@@ -499,7 +500,7 @@ class RheologicalContact(_SoftSoilBase):
         # plastic memory of the soil arriving under the wheel: the front of the rim has loaded it quasi-statically to
         # the present depth, on top of what it remembers (virgin: mu_p; a rut cell: its p_u)
         p_cell = np.where(memory.z_u > 0, np.maximum(memory.p_u, rh.mu_p), rh.mu_p)
-        # steady state of Eq. (21), p_qs (terra.rheology.quasi_static_pressure), at the present depth
+        # steady state of Eq. (21), p_qs (terra.rheology_curves.quasi_static_pressure), at the present depth
         p_in = np.maximum(p_cell, self._p_qs(z_el))
         contact = (geo.z > 0) | ((geo.z >= 0) & (z_dot > 0))
         touching = bool(contact.all())

@@ -37,6 +37,11 @@ The two branches meet continuously at ``p_tr = p_dyn``. Fresh soil starts at ``p
 responds elastically until the pressure reaches the yield constant. The paper's closed form Eq. (22) instead
 starts from ``p_dyn = 0`` at ``z = 0`` (the plastic element yields from the first instant); both are available.
 
+This module holds the parameters, the element (its state, rate and switching rule, alone and batched) and the time
+constant of its creep under a load. The loading curves at a prescribed sinkage rate (the closed form Eq. 22, the
+quasi-static curve, steady rolling) are :mod:`terra.rheology_curves`; the fit of the parameters to Bekker's law is
+:mod:`terra.rheology_fit`.
+
 References
 ----------
 .. [1] ASTRA 2006 paper, Eqs. (18)–(24) and Fig. 5, after C. Bolling (rheological soil model).
@@ -44,14 +49,11 @@ References
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from terra._checks import check_range, check_scalar
-from terra.pressure_sinkage import bekker_pressure
-from terra.quadrature import KinkedLaw
+from terra._checks import check_scalar
 
 
 @dataclass(frozen=True)
@@ -185,6 +187,7 @@ def pressure_rate(p_dyn, z, z_dot, soil: RheologicalSoil):
 
     Examples
     --------
+    >>> from terra.rheology_curves import quasi_static_pressure
     >>> s = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=2e3)
     >>> p_qs = float(quasi_static_pressure(0.02, s))
     >>> abs(float(pressure_rate(p_qs, 0.02, 0.0, s))) < 1e-6 * p_qs / s.tau
@@ -329,243 +332,6 @@ def element_response(p_dyn, z, z_dot, soil: RheologicalSoil):
     # Eq. (20) with Eqs. (18)-(19): p_dyn' = mu_v/eta max(0, p_tr - p_dyn)
     p_dot = mu_v / eta * np.maximum(p_tr - p_dyn, 0.0)
     return p, p_dot
-
-
-def steady_rolling_pressure(z, z_dot, soil: RheologicalSoil):
-    r"""Pressure of soil loaded at a steady sinkage rate, the steady part of Eq. (22): additive and linear in
-    the rate.
-
-    .. math:: p = p_{qs}(z) + \left(\frac{\mu_v}{c_f + \mu_v}\right)^2 \eta\,\dot z
-
-    Eq. (22) at constant :math:`\dot z` once its transient has died out, :math:`(c_f + \mu_v) z \gg \eta\dot z`
-    (for MER's defaults, z >> 1e-2 s x z'); a rolling wheel loads the soil under its front at
-    :math:`\dot z = v\tan\theta` (:func:`rolling_sinkage_rate`), so this is the rheological soil's own
-    rate-dependence of a wheel rolling at speed v. z' = 0 gives the quasi-static curve.
-
-    Parameters
-    ----------
-    z : float or ndarray
-        Sinkage, m.
-    z_dot : float or ndarray
-        Sinkage rate, m/s, >= 0.
-    soil : RheologicalSoil
-
-    Returns
-    -------
-    float or ndarray
-        p, Pa.
-
-    Examples
-    --------
-    >>> s = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=2e3)
-    >>> late = closed_form_pressure(0.05, 0.01, s)                   # Eq. 22 after its transient
-    >>> bool(np.isclose(steady_rolling_pressure(0.05, 0.01, s), late, rtol=1e-12))
-    True
-    """
-    z_dot = check_range("sinkage rate z_dot", z_dot, 0.0, unit="m/s")
-    # Eq. (22) for (c_f + mu_v) z >> eta z': p = p_qs(z) + (mu_v / (c_f + mu_v))^2 eta z'
-    p = quasi_static_pressure(z, soil) + (soil.mu_v / (soil.c_f + soil.mu_v)) ** 2 * soil.eta * z_dot
-    return p
-
-
-def rolling_sinkage_rate(z, theta_1, radius: float, speed):
-    r"""Sinkage rate of the soil under the front of a wheel rolling at speed v: :math:`\dot z = v\tan\theta`
-    at the rim angle θ where the local sinkage is z, :math:`\cos\theta = \cos\theta_1 + z/r` (Fig. 1).
-
-    Examples
-    --------
-    >>> round(float(rolling_sinkage_rate(0.13 * (np.cos(0.2) - np.cos(0.4)), 0.4, 0.13, 0.05)), 12)
-    0.010135501775
-    """
-    cos = np.minimum(np.cos(theta_1) + np.asarray(z, dtype=float) / radius, 1.0)
-    # z' = v tan(theta): the rim descends onto a soil column as the wheel approaches it
-    z_dot = speed * np.sqrt(np.maximum(1.0 - cos * cos, 0.0)) / cos
-    return z_dot
-
-
-def rolling_pressure_law(soil: RheologicalSoil, theta_1, radius: float, speed):
-    r"""The pressure–sinkage law p(z) of a wheel with entry angle θ_1 rolling at speed v on the rheological
-    soil: :func:`steady_rolling_pressure` at the rate :func:`rolling_sinkage_rate` (a ``pressure`` hook for
-    :func:`terra.contact_forces`, :func:`terra.steady_state` at that entry angle).
-
-    Examples
-    --------
-    >>> s = RheologicalSoil(c_f=2e8, eta=2e6, mu_v=1.2e6, mu_p=2e3)
-    >>> law = rolling_pressure_law(s, 0.4, 0.13, 0.05)
-    >>> bool(law(0.01) > quasi_static_pressure(0.01, s))
-    True
-    """
-    return lambda z: steady_rolling_pressure(z, rolling_sinkage_rate(np.maximum(z, 0.0), theta_1, radius, speed),
-                                             soil) * (np.asarray(z) > 0.0)
-
-
-def quasi_static_law(soil: RheologicalSoil) -> KinkedLaw:
-    """The quasi-static curve p_qs as a pressure law with its kink: the threshold sinkage z_0 = -mu_p / mu_v
-    below which a convex fit (mu_p < 0) carries nothing (the contact quadrature splits there).
-
-    Examples
-    --------
-    >>> s = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=-1.2e3)
-    >>> law = quasi_static_law(s)
-    >>> round(float(law.kink), 12), float(law(0.0005)), bool(law(0.002) > 0)
-    (0.001, 0.0, True)
-    """
-    z_0 = max(-soil.mu_p / soil.mu_v, 0.0)
-    return KinkedLaw(lambda z: quasi_static_pressure(z, soil), z_0)
-
-
-def closed_form_pressure(z, z_dot, soil: RheologicalSoil):
-    r"""Eq. (22) as corrected in the errata: p_dyn at constant sinkage velocity from z = 0, p_dyn = 0.
-
-    .. math::
-        p_{dyn} = \left[\left(\frac{\mu_v}{c_f+\mu_v}\right)^2 \eta \dot z + \frac{c_f \mu_p}{c_f+\mu_v}\right]
-                  \left[1 - e^{-\frac{(c_f+\mu_v) z}{\eta \dot z}}\right] + \frac{c_f \mu_v}{c_f+\mu_v} z
-
-    Assumptions: Eqs. (23)–(24) (z_el = z, the whole sinkage is seen by the elastic part), z' constant and > 0,
-    and the plastic element yields from the first instant (Eq. 21 holds throughout).
-
-    Parameters
-    ----------
-    z : float or ndarray
-        Sinkage reached, m.
-    z_dot : float or ndarray
-        Constant sinkage velocity, m/s, > 0.
-    soil : RheologicalSoil
-
-    Returns
-    -------
-    float or ndarray
-        p_dyn, Pa.
-
-    Examples
-    --------
-    >>> s = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=2e3)
-    >>> float(closed_form_pressure(0.0, 0.01, s))
-    0.0
-    """
-    z_dot = check_range("sinkage velocity z_dot", z_dot, 0.0, lo_open=True, unit="m/s")
-    c_f, eta, mu_v, mu_p = soil.c_f, soil.eta, soil.mu_v, soil.mu_p
-    amplitude = (mu_v / (c_f + mu_v)) ** 2 * eta * z_dot + c_f * mu_p / (c_f + mu_v)
-    # Eq. (22), errata form: transient term with exponent -(c_f+mu_v) z/(eta z') plus quasi-static slope
-    p_dyn = amplitude * (-np.expm1(-(c_f + mu_v) * np.asarray(z) / (eta * z_dot))) + c_f * mu_v / (c_f + mu_v) * z
-    return p_dyn
-
-
-def quasi_static_pressure(z, soil: RheologicalSoil):
-    r"""Loading curve at vanishing sinkage velocity (steady state of Eq. 21 with z' = 0; broadcasts).
-
-    .. math:: p_{qs}(z) = \max\left(0, \frac{c_f (\mu_v z + \mu_p)}{c_f + \mu_v}\right), \quad z > 0;
-              \qquad 0, \quad z \le 0
-
-    Parameters
-    ----------
-    z : float or ndarray
-        Sinkage, m.
-    soil : RheologicalSoil
-
-    Returns
-    -------
-    float or ndarray
-        p_qs, Pa.
-
-    Examples
-    --------
-    >>> s = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=2e3)
-    >>> round(float(quasi_static_pressure(0.01, s)), 3)
-    13916.501
-    """
-    z = np.asarray(z, dtype=float)
-    # steady state of Eq. (21): 0 = -(c_f+mu_v) p + c_f mu_v z + c_f mu_p (no tension: p >= 0)
-    p_qs = np.where(z > 0.0, np.maximum(soil.c_f * (soil.mu_v * z + soil.mu_p) / (soil.c_f + soil.mu_v), 0.0), 0.0)
-    return p_qs
-
-
-@dataclass(frozen=True)
-class RheologyFit:
-    """Result of :func:`fit_to_bekker`.
-
-    Attributes
-    ----------
-    soil : RheologicalSoil
-        Fitted parameters.
-    sinkage : ndarray, shape (n_points,)
-        Sinkages at which the fit was made, m.
-    max_relative_error, rms_relative_error : float
-        Error of the quasi-static curve against the Bekker pressure over ``sinkage`` (e.g. 0.02 = 2 %).
-
-    Examples
-    --------
-    >>> import terra
-    >>> fit = fit_to_bekker(terra.soils.get("dry_sand"), 0.16, (0.01, 0.04), 5e6, 0.2)
-    >>> float(fit.sinkage[0]), float(fit.sinkage[-1]), bool(fit.max_relative_error < 0.03), fit.soil.c_f
-    (0.01, 0.04, True, 5000000.0)
-    """
-
-    soil: RheologicalSoil
-    sinkage: np.ndarray
-    max_relative_error: float
-    rms_relative_error: float
-
-    def __repr__(self) -> str:
-        return (f"RheologyFit(soil={self.soil!r}, sinkage=[{self.sinkage[0]:g} .. {self.sinkage[-1]:g}] m, "
-                f"max_relative_error={self.max_relative_error:.4g}, rms_relative_error={self.rms_relative_error:.4g})")
-
-
-def fit_to_bekker(soil, width: float, sinkage_range: tuple[float, float], elastic_stiffness: float,
-                  relaxation_time: float, n_points: int = 50) -> RheologyFit:
-    r"""Fit c_f, eta, mu_v, mu_p so that the quasi-static curve matches Bekker's Eq. (1) over a sinkage range.
-
-    Only slope :math:`S = c_f\mu_v/(c_f+\mu_v)` and offset :math:`P_0 = c_f\mu_p/(c_f+\mu_v)` of the loading curve
-    are identifiable from a pressure–sinkage (plate) test. They are fitted by linear least squares in the relative
-    error, :math:`\min \sum_i ((S z_i + P_0)/p_B(z_i) - 1)^2`; the elastic stiffness c_f (the unloading slope, e.g.
-    Wong's k_u or an SCM elastic stiffness) and the creep time tau = eta/c_f come from unloading and
-    rate tests and are inputs. Then :math:`\mu_v = S c_f/(c_f - S)`, :math:`\mu_p = P_0 (c_f+\mu_v)/c_f`,
-    :math:`\eta = \tau c_f`.
-
-    Parameters
-    ----------
-    soil : terra.Soil
-        The Bekker soil (k_c, k_phi, n are used).
-    width : float
-        Bekker's b (the wheel width), m.
-    sinkage_range : (float, float)
-        Sinkage interval of the fit, m, 0 < z_min < z_max.
-    elastic_stiffness : float
-        c_f, Pa/m; must exceed the fitted slope S.
-    relaxation_time : float
-        tau = eta / c_f, s, > 0.
-    n_points : int
-        Number of sinkages (evenly spaced), >= 3.
-
-    Examples
-    --------
-    >>> import terra.soils
-    >>> fit = fit_to_bekker(terra.soils.get("dry_sand"), 0.16, (0.01, 0.04), 2e8, 1e-3)
-    >>> fit.max_relative_error < 0.03
-    True
-    """
-    b = check_scalar("wheel width b", width, 0.0, lo_open=True, unit="m")
-    z_min = check_scalar("sinkage_range[0]", sinkage_range[0], 0.0, lo_open=True, unit="m")
-    z_max = check_scalar("sinkage_range[1]", sinkage_range[1], z_min, lo_open=True, unit="m")
-    c_f = check_scalar("elastic_stiffness c_f", elastic_stiffness, 0.0, lo_open=True, unit="Pa/m")
-    tau = check_scalar("relaxation_time tau", relaxation_time, 0.0, lo_open=True, unit="s")
-    n_points = int(check_scalar("n_points", n_points, 3))
-    z = np.linspace(z_min, z_max, n_points)
-    p_b = bekker_pressure(z, soil.k_c, soil.k_phi, soil.n, b)
-    # relative-error least squares for p_qs = S z + P_0
-    design = np.column_stack([z / p_b, 1.0 / p_b])
-    (slope, offset), *_ = np.linalg.lstsq(design, np.ones_like(z), rcond=None)
-    if slope <= 0.0:
-        raise ValueError(f"the Bekker curve over sinkage {z_min:g}..{z_max:g} m fits a line with slope {slope:g} "
-                         "Pa/m; need slope > 0")
-    if c_f <= slope:
-        raise ValueError(f"elastic_stiffness c_f = {c_f:g} Pa/m is outside the allowed range ({slope:g}, inf) "
-                         "(must exceed the fitted quasi-static slope)")
-    mu_v = slope * c_f / (c_f - slope)
-    mu_p = offset * (c_f + mu_v) / c_f
-    fitted = RheologicalSoil(c_f=c_f, eta=tau * c_f, mu_v=mu_v, mu_p=mu_p)
-    rel = quasi_static_pressure(z, fitted) / p_b - 1.0
-    return RheologyFit(fitted, z, float(np.max(np.abs(rel))), float(math.sqrt(np.mean(rel**2))))
 
 
 def creep_time_constant(soil: RheologicalSoil, pressure_slope: float, yielding: bool) -> float:

@@ -165,7 +165,8 @@ QUAD_POINTS = ((0.30, 0.2), (0.50, 0.6), (0.40, 0.0), (0.45, -0.3), (0.70, -0.8)
 def _rheology_check():
     """Eq. (22) (errata form) against a numerical solution of Eq. (21) at constant sinkage velocity."""
     from scipy.integrate import solve_ivp
-    from terra.rheology import RheologicalSoil, closed_form_pressure, pressure_rate
+    from terra.rheology import RheologicalSoil, pressure_rate
+    from terra.rheology_curves import closed_form_pressure
 
     # a slow soil, so that the transient of Eq. (22) spans the first ~5 mm of sinkage
     soil = RheologicalSoil(c_f=1e6, eta=1e5, mu_v=1.2e6, mu_p=2e3)

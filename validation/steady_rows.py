@@ -40,7 +40,7 @@ import numpy as np
 
 import terra
 from terra.multipass import reloading_law
-from terra.rheology import rolling_sinkage_rate
+from terra.rheology_curves import rolling_sinkage_rate
 from validation.row_soil import subset_soil
 
 

@@ -25,7 +25,8 @@ from terra import tydex
 from terra._checks import check_scalar
 from terra.interface import RheologicalContact, SoftSoilContact
 from terra.multipass import RepetitiveLoading
-from terra.rheology import fit_to_bekker, quasi_static_pressure
+from terra.rheology_curves import quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import DeformableTerrain, FlatSurface, Terrain
 from terra.tydex_constants import measurement_file, wheel_from_constants
 

@@ -101,7 +101,7 @@ class SingleWheelBed:
     A rheological soil whose creep time the integrator cannot follow is refused before any work:
 
     >>> from terra.interface import RheologicalContact
-    >>> from terra.rheology import fit_to_bekker
+    >>> from terra.rheology_fit import fit_to_bekker
     >>> fast = fit_to_bekker(bed.soil, 0.16, (0.004, 0.02), 2e8, 1e-9).soil
     >>> SingleWheelBed(terra.wheels.MER, bed.soil, RheologicalContact(terra.wheels.MER, fast, None, 1e-3, 0.0),
     ...                load=60.0, torque=2.0, duration=5.0, speed=0.05, ramp_time=2.0, drop_height=0.0, inertia=0.021)

@@ -15,7 +15,8 @@ ROWS = [line for line in TABLE.splitlines() if line.startswith("| ") and not lin
 #: modules that implement equations; each public function must have a row
 LAW_MODULES = ["terra.pressure_sinkage", "terra.slip", "terra.shear_displacement", "terra.shear",
                "terra.stress_distribution", "terra.contact", "terra.steady_state", "terra.rigid_ground",
-               "terra.rheology", "terra.multipass", "terra.cell_reading", "terra.lateral", "terra.batch_contact", "terra.quadrature",
+               "terra.rheology", "terra.rheology_curves", "terra.rheology_fit",
+               "terra.multipass", "terra.cell_reading", "terra.lateral", "terra.batch_contact", "terra.quadrature",
                "terra.combined_shear", "terra.repetitive_shear", "terra.transient_shear", "terra.slip_sinkage",
                "terra.bulldozing", "terra.grousers", "terra.contact_frame", "validation.effects",
                "validation.effect_laws", "validation.dependence"]

@@ -11,7 +11,9 @@ import terra
 import terra.tydex
 from rovers.scenarios import single_wheel as sw
 from terra.interface import RheologicalContact, SoftSoilContact
-from terra.rheology import creep_time_constant, fit_to_bekker, quasi_static_pressure
+from terra.rheology import creep_time_constant
+from terra.rheology_curves import quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import FlatSurface, Terrain
 
 WHEEL, SOIL = terra.wheels.MER, terra.soils.get("dry_sand")

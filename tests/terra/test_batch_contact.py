@@ -13,7 +13,8 @@ from terra.contact_frame import regularised_slip
 from terra.interface import RheologicalContact, SoftSoilContact, WheelState
 from terra.lateral import LateralSoil, side_wall_bulldozing
 from terra.multipass import RepetitiveLoading, reloading_law
-from terra.rheology import fit_to_bekker, quasi_static_law
+from terra.rheology_curves import quasi_static_law
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import DeformableTerrain, FlatSurface, Terrain
 
 WHEEL, SOIL = terra.wheels.MER, terra.soils.get("dry_sand")

@@ -9,7 +9,8 @@ import terra
 from terra.contact_frame import SLIP_CORNER
 from terra.interface import RheologicalContact, RigidGroundContact, SoftSoilContact, WheelState, regularised_slip
 from terra.lateral import LateralSoil
-from terra.rheology import fit_to_bekker, quasi_static_law, quasi_static_pressure
+from terra.rheology_curves import quasi_static_law, quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 from terra.rigid_ground import SURFACES, friction_coefficient
 from terra.slip import longitudinal_slip
 from terra.terrain import FlatSurface, SlopeSurface, Terrain

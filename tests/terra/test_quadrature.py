@@ -9,7 +9,8 @@ import terra
 from terra.multipass import reloading_law, reloading_pressure, rut_depth
 from terra.quadrature import DW, N_NODES, N_PLAIN, U3, WV, V, contact_rule, front_break, rear_image, \
     shared_stress_index
-from terra.rheology import fit_to_bekker, quasi_static_law, quasi_static_pressure
+from terra.rheology_curves import quasi_static_law, quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 from terra.stress_distribution import equivalent_front_angle
 from tests.terra.reference_integrals import velocity_integrals
 

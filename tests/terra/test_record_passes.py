@@ -6,7 +6,7 @@ from hypothesis import given, settings, strategies as st
 import terra
 from terra.interface import RheologicalContact, SoftSoilContact, WheelState
 from terra.multipass import RepetitiveLoading
-from terra.rheology import fit_to_bekker
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import DeformableTerrain, FlatSurface, SlopeSurface
 
 WHEEL, SOIL = terra.wheels.MER, terra.soils.get("dry_sand")

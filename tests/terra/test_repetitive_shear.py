@@ -9,7 +9,7 @@ import terra
 from terra.interface import RheologicalContact, SoftSoilContact, WheelState
 from terra.multipass import RepetitiveLoading
 from terra.repetitive_shear import reloaded_displacement
-from terra.rheology import fit_to_bekker
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import DeformableTerrain, FlatSurface
 
 WHEEL, SOIL = terra.wheels.MER, terra.soils.get("dry_sand")

@@ -10,9 +10,10 @@ from scipy.integrate import solve_ivp
 import terra
 from terra.interface import _quasi_static_curve
 from terra.pressure_sinkage import bekker_pressure
-from terra.rheology import (RheologicalSoil, closed_form_pressure, contact_pressure, creep_time_constant,
-                            fit_to_bekker, fresh_state, plastic_sinkage, pressure_rate, quasi_static_pressure,
-                            state_derivative, trial_pressure)
+from terra.rheology import (RheologicalSoil, contact_pressure, creep_time_constant, fresh_state, plastic_sinkage,
+                            pressure_rate, state_derivative, trial_pressure)
+from terra.rheology_curves import closed_form_pressure, quasi_static_pressure
+from terra.rheology_fit import fit_to_bekker
 
 SOIL = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=2e3)
 
@@ -172,7 +173,7 @@ def test_the_batched_element_is_the_switching_rule_of_the_public_laws(p_dyn, z, 
 
 
 def test_steady_rolling_pressure_is_eq22_after_its_transient_and_linear_in_the_rate():
-    from terra.rheology import rolling_pressure_law, rolling_sinkage_rate, steady_rolling_pressure
+    from terra.rheology_curves import rolling_pressure_law, rolling_sinkage_rate, steady_rolling_pressure
     soil = RheologicalSoil(c_f=2e8, eta=2e6, mu_v=1.2e6, mu_p=2e3)
     z = np.array([0.01, 0.02, 0.04])
     for z_dot in (0.001, 0.01):

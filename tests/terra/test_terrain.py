@@ -151,7 +151,8 @@ def test_bad_terrain_input_names_the_quantity():
 
 def test_rheological_wheel_in_a_rut_sinks_less():
     from terra.interface import RheologicalContact
-    from terra.rheology import fit_to_bekker, quasi_static_pressure
+    from terra.rheology_curves import quasi_static_pressure
+    from terra.rheology_fit import fit_to_bekker
     rh = fit_to_bekker(SOIL, WHEEL.width, (0.005, 0.03), 2e8, 1e-3).soil
     terrain = DeformableTerrain(FlatSurface(0.0), SOIL, (0.0, 1.0), (-0.3, 0.3), 0.01,
                                 RepetitiveLoading(k_0=rh.c_f, A_u=0.0), 0.3, 1600.0, 0.0)

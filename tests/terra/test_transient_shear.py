@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 import terra
 from terra.interface import RheologicalContact, SoftSoilContact, WheelState
 from terra.lateral import LateralSoil
-from terra.rheology import fit_to_bekker
+from terra.rheology_fit import fit_to_bekker
 from terra.terrain import FlatSurface, Terrain
 from terra.transient_shear import NON_LAGGING, deflection_rate, relaxation_length, rim_speed_scale, \
     transient_slip_ratio
