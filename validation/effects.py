@@ -62,7 +62,7 @@ Bekker, M. G. (1969). Introduction to Terrain-Vehicle Systems. University of Mic
 
 Every physical law is terra's: the slip-sinkage exponent (:func:`terra.slip_sinkage.sinkage_exponent`), front
 bulldozing (:func:`terra.bulldozing.front_bulldozing_resistance`), the steady-rolling rate term
-(:func:`terra.rheology.rolling_sinkage_rate`, in :mod:`validation.steady_rows`), the side force
+(:func:`terra.rheology_curves.rolling_sinkage_rate`, in :mod:`validation.steady_rows`), the side force
 (:func:`terra.lateral.lateral_force`, the combined-shear lateral model), grousers as terra's shear radius; the
 one law terra lacks, the slip-dependent shear modulus, is :mod:`validation.effect_laws`. The
 parameter-dependence family is :mod:`validation.dependence`.
@@ -295,7 +295,7 @@ class RateDependence(Effect):
 
     A soil element under the rim sinks at z' = v tan(theta); the rheological model (Eqs. 18-22) then carries,
     once its transient has decayed, the viscous pressure (mu_v / (c_f + mu_v))^2 eta z' on top of its loading
-    curve (the z' of :func:`terra.rheology.rolling_sinkage_rate`, in :mod:`validation.steady_rows`). A file that
+    curve (the z' of :func:`terra.rheology_curves.rolling_sinkage_rate`, in :mod:`validation.steady_rows`). A file that
     declares a varying velocity has this term in its baseline already (:class:`validation.wheel_model.Declared`);
     the effect adds it to a
     baseline that lacks it. The modulus power law k_eq (v / v_ref)^m of earlier versions is the dependence

@@ -460,3 +460,5 @@ def test_data_from_the_baseline_get_no_effect():
     assert abs(r.baseline_fit.values["phi"] - SOIL.phi) < 0.02
     assert abs(math.log(r.baseline_fit.values["K"] / SOIL.K)) < 0.2
     assert 0.5 * 0.005 < 0.01 * math.sqrt(r.baseline_fit.cost / SLOPES_DEG.size) < 1.5 * 0.005
+    # the diagnosis finds no structure in its held-out residuals, and nothing is indicated
+    assert not any(t.structured for t in r.baseline_diagnosis) and rover_indication.indication(r) is None
