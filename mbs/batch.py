@@ -298,14 +298,22 @@ class ColumnBatch:
     def _load_forces(self, loads, R, P_J, P_Jw, P_C):
         """Generalized forces (m, n) of the point forces and torques (world axes) and joint torques of ``loads``."""
         s, m, n = self.s, len(loads), self.s.n_u
-        F, T = np.zeros((m, s.n_points, 3)), np.zeros((m, s.n_points, 3))
+        shape = (m, s.n_points, 3)
+        if all(L is not None and L.point_force is not None and L.point_torque is not None for L in loads):
+            # every column has its point loads (a rover's contacts): stacked in one call each
+            F = np.reshape([L.point_force for L in loads], shape).astype(float, copy=False)
+            T = np.reshape([L.point_torque for L in loads], shape).astype(float, copy=False)
+            one_by_one = False
+        else:
+            F, T = np.zeros(shape), np.zeros(shape)
+            one_by_one = True
         tau = np.zeros((m, len(s.joint_names)))
         for k, L in enumerate(loads):
             if L is None:
                 continue
-            if L.point_force is not None:
+            if one_by_one and L.point_force is not None:
                 F[k] = np.reshape(L.point_force, (s.n_points, 3))
-            if L.point_torque is not None:
+            if one_by_one and L.point_torque is not None:
                 T[k] = np.reshape(L.point_torque, (s.n_points, 3))
             for name, value in (L.joint_torque or {}).items():
                 i = s._joint_index.get(name)

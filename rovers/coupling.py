@@ -295,11 +295,26 @@ class RoverCoupling:
         omega = np.stack([st.u[self.rover.spin_u] for st in states])
         x_i = np.stack([st.z[self._drive_z] for st in states])
         T_m, x_dot = self._drives([st.t for st in states], omega, x_i, out["forward_speed"].reshape(m, 6))
-        n_z = self._contact_z.stop - self._contact_z.start
-        return [self._loads(F[6 * k:6 * k + 6], T[6 * k:6 * k + 6], rates[n_z * k:n_z * (k + 1)],
-                            {key: value[6 * k:6 * k + 6] for key, value in out.items()} if outputs else None,
-                            T_m[k], x_dot[k], outputs)
-                for k in range(m)]
+        if outputs:
+            n_z = self._contact_z.stop - self._contact_z.start
+            return [self._loads(F[6 * k:6 * k + 6], T[6 * k:6 * k + 6], rates[n_z * k:n_z * (k + 1)],
+                                {key: value[6 * k:6 * k + 6] for key, value in out.items()}, T_m[k], x_dot[k], True)
+                    for k in range(m)]
+        return self._many_loads(F.reshape(m, 6, 3), T.reshape(m, 6, 3), rates.reshape(m, -1), T_m, x_dot)
+
+    def _many_loads(self, F, T, contact_rates, T_m, x_dot) -> list:
+        """The loads of m states without outputs, as :meth:`_loads` state by state (the same numbers), assembled
+        over the m states at once: contact forces and torques (m, 6, 3), contact rates (m, n_z), motor torques and
+        integrator rates (m, 6)."""
+        m, wp = len(F), self.rover.wheel_point
+        force, torque = np.zeros((m, self._n_points, 3)), np.zeros((m, self._n_points, 3))
+        force[:, wp], torque[:, wp] = F, T
+        extra_rate = np.concatenate((x_dot, contact_rates), axis=1)
+        if self.command is None:
+            return [Loads(point_force=force[k], point_torque=torque[k], extra_rate=extra_rate[k]) for k in range(m)]
+        joints = self.rover.spin_joint
+        return [Loads(point_force=force[k], point_torque=torque[k], joint_torque=dict(zip(joints, row)),
+                      extra_rate=extra_rate[k]) for k, row in enumerate(T_m.tolist())]
 
     def _distinct_contacts(self, t, P, C, V, W, S):
         """The ground's evaluation of k wheels (as :meth:`rovers.wheel_ground.SixWheelGround.evaluate`) with each

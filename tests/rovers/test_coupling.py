@@ -115,3 +115,26 @@ def test_extra_state_blocks_are_sliced_by_name():
     assert layout.size == 6 and layout.slice("contact") == slice(6, 6)
     with pytest.raises(KeyError, match="no extra-state block 'soil'"):
         layout.slice("soil")
+
+
+@pytest.mark.parametrize("command", [DriveCommand("speed", (0.3,) * 6), None])
+def test_many_without_outputs_gives_each_states_own_loads(mer, command):
+    """RoverCoupling.many(outputs=False) assembles the loads of all states at once: each state's point forces,
+    torques, joint torques and extra rates are those that many(outputs=True) builds state by state, bit for bit,
+    and equal to a call on that state alone to rounding (the wheels in another batch)."""
+    ground = SixWheelGround(TwoStateContact(mer.wheel), Terrain(FlatSurface(0.0), SAND))
+    coupling = RoverCoupling(mer, ground, mer.drive, command)
+    fun = rhs_function(mer.system, loads=coupling, prescribed=mer.prescribed(), extra_names=coupling.layout.names)
+    q0, u0 = mer.pressed_in_state(np.full(6, 0.02))
+    rng = np.random.default_rng(5)
+    states = []
+    for _ in range(3):
+        y = np.concatenate([q0, u0 + 0.05 * rng.standard_normal(u0.size), coupling.initial_state()
+                            + rng.standard_normal(coupling.layout.size)])
+        states.append(fun._kinematics(0.5, y, mer.system._ws_rhs)[0])
+    for batched, with_outputs, state in zip(coupling.many(states), coupling.many(states, outputs=True), states):
+        for name in ("point_force", "point_torque", "extra_rate"):
+            assert np.array_equal(getattr(batched, name), getattr(with_outputs, name))
+            assert np.allclose(getattr(batched, name), getattr(coupling(0.5, state), name), rtol=1e-12, atol=1e-9)
+        assert batched.joint_torque == with_outputs.joint_torque and batched.outputs is None
+        assert (batched.joint_torque is None) == (command is None)
