@@ -554,7 +554,10 @@ def _outputs(problem: _Problem, t, y):
     for k in range(t.size if loads is not None else 0):
         L = loads[k]
         for key, val in ((L.outputs or {}) if L is not None else {}).items():
-            user.setdefault(key, np.full(t.size, np.nan))[k] = val
+            column = user.get(key)
+            if column is None:  # NaN where a sample does not give the output
+                column = user[key] = np.full(t.size, np.nan)
+            column[k] = val
     out.update(user)
     return out
 

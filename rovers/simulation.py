@@ -245,7 +245,8 @@ class _Samples:
         y = np.concatenate(self.y, axis=1) if self.y else np.zeros((self.n_y, 0))
         keys = {k for chunk, _ in self.outputs for k in chunk}
         # a key missing from a chunk (e.g. a chunk that failed before any output) is NaN there
-        out = {k: np.concatenate([chunk.get(k, np.full(n, np.nan)) for chunk, n in self.outputs]) for k in keys}
+        out = {k: np.concatenate([chunk[k] if k in chunk else np.full(n, np.nan) for chunk, n in self.outputs])
+               for k in keys}
         g = np.concatenate(self.gravity) if self.gravity else np.zeros((0, 3))
         return t, y, out, g
 
