@@ -371,8 +371,9 @@ def _shear(r, r_s, sc, kin, lateral, t1, t2, theta, sin, forward, e, sigma, relo
         h_x, h_y = kin.history_x[:, None], kin.history_y[:, None]
         along_hist = h_x * j_x + (0.0 if j_y is None else h_y * j_y)
         # ... plus, in a rut, the history along j, recovered over K_e (terra.repetitive_shear)
-        along = np.maximum(np.where(size > 0.0, along_hist / np.where(size > 0.0, size, 1.0), 0.0), 0.0)
-        j_m = j_m + along * -np.expm1(-size / reload_displacement)
+        moving = size > 0.0
+        along = np.maximum(np.where(moving, along_hist / np.where(moving, size, 1.0), 0.0), 0.0)
+        j_m = j_m - along * np.expm1(size / -reload_displacement)
         if exit_shear:
             exit_x, exit_y = _exit_history(exit_x, exit_y, kin.history_x, kin.history_y, reload_displacement)
     # Janosi-Hanamoto, Eq. (13), on the magnitude, along j: tau = (c + sigma tan phi)(1 - exp(-j_m/K)) j/|j|

@@ -58,6 +58,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -124,6 +125,14 @@ def quadratic_bspline_weights(u):
     return np.array([0.5 * (0.5 - u) ** 2, 0.75 - u * u, 0.5 * (0.5 + u) ** 2])
 
 
+@lru_cache(maxsize=16)
+def _grid_counts(n_x: int, n_y: int) -> np.ndarray:
+    """The cell counts (n_x, n_y) as a read-only (2, 1) column (one per grid, for the hot path)."""
+    n = np.array([[n_x], [n_y]])
+    n.setflags(write=False)
+    return n
+
+
 def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     """The :class:`CellStencil` of the quadratic B-spline reading at the points (x, y) (arrays of one shape).
 
@@ -146,11 +155,13 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     >>> s.cells[:, 0].tolist(), np.round(s.weights[:, 0] * 64, 12).tolist(), float(s.outside[0])
     ([6, 7, 8, 11, 12, 13, 16, 17, 18], [1.0, 6.0, 1.0, 6.0, 36.0, 6.0, 1.0, 6.0, 1.0], 0.0)
     """
-    n = np.array([[n_cells[0]], [n_cells[1]]])
+    n_x, n_y = n_cells
+    n = _grid_counts(n_x, n_y)
     # position of x and y in cells from the grid's corner (cell k spans [k, k + 1), its centre at k + 1/2), the
     # rows of one (2, N) array; beyond two cells outside the grid every cell the reading takes is virgin
-    f = np.array([np.reshape(x, -1), np.reshape(y, -1)], dtype=float)
-    f -= np.array([[origin[0]], [origin[1]]])
+    f = np.empty((2, np.size(x)))
+    np.subtract(np.reshape(x, -1), origin[0], out=f[0])
+    np.subtract(np.reshape(y, -1), origin[1], out=f[1])
     f *= 1.0 / cell_size
     np.maximum(f, -2.0, out=f)
     np.minimum(f, n + 1.5, out=f)
@@ -160,16 +171,20 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     h = 1.0 - g
     # quadratic B-spline weights of the cells i - 1, i, i + 1 along each axis, (3, 2, N), with u = g - 1/2:
     # (1/2 - u)^2 / 2 = h^2 / 2, 3/4 - u^2 = 1/2 + g h, (1/2 + u)^2 / 2 = g^2 / 2
-    w = np.array([0.5 * h * h, 0.5 + g * h, 0.5 * g * g])
+    w = np.empty((3,) + f.shape)
+    np.multiply(0.5 * h, h, out=w[0])
+    np.multiply(g, h, out=w[1])
+    w[1] += 0.5
+    np.multiply(0.5 * g, g, out=w[2])
     index = nearest.astype(int)[None] + _NEIGHBOURS                                     # (3, 2, N)
-    inside = bool(nearest.min() >= 1.0) and bool((n - 2 - nearest).min() >= 0.0)
+    inside = 1.0 <= nearest.min() and nearest[0].max() <= n_x - 2 and nearest[1].max() <= n_y - 2
     if not inside:
         # near or beyond the grid's edge: the cells beyond it weigh 0 here (they count with the virgin value)
         in_grid = (index >= 0) & (index < n[None])
         w = np.where(in_grid, w, 0.0)
         np.clip(index, 0, n[None] - 1, out=index)
     # the nine cells, [a, b] = (i + a - 1, j + b - 1), their tensor-product weights w_x[a] w_y[b]
-    cells = (index[:, None, 0] * n_cells[1] + index[None, :, 1]).reshape(9, -1)
+    cells = (index[:, None, 0] * n_y + index[None, :, 1]).reshape(9, -1)
     weights = (w[:, None, 0] * w[None, :, 1]).reshape(9, -1)
     # the weight of the virgin cells beyond the edge (exactly 0 where all nine are in the grid)
     if inside:

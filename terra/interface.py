@@ -267,7 +267,8 @@ class _SoftSoilBase(GroundContact):
         # (one rate array is fresh: handed over as it is)
         state_dot = (rates[0] if len(rates) == 1 else np.concatenate(rates, axis=1)) if rates else np.zeros((k, 0))
         if self.wheel.grouser_count:
-            grousers = self.wheel.grouser_count * (res.theta_1 + self.exit_angle * (geo.z > 0)) / (2 * np.pi)
+            arc = res.theta_1 + self.exit_angle * (geo.z > 0) if self.exit_angle else res.theta_1
+            grousers = self.wheel.grouser_count * arc / (2 * np.pi)
         else:
             grousers = np.zeros(k)
         return ContactParts(F_x=res.F_x, F_y=res.F_y, F_z=F_n, M=res.M, at_point=None, state_dot=state_dot,
@@ -502,8 +503,11 @@ class RheologicalContact(_SoftSoilBase):
         p_cell = np.where(memory.z_u > 0, np.maximum(memory.p_u, rh.mu_p), rh.mu_p)
         # steady state of Eq. (21), p_qs (terra.rheology_curves.quasi_static_pressure), at the present depth
         p_in = np.maximum(p_cell, self._p_qs(z_el))
-        contact = (geo.z > 0) | ((geo.z >= 0) & (z_dot > 0))
+        contact = geo.z > 0
         touching = bool(contact.all())
+        if not touching:
+            contact |= (geo.z >= 0) & (z_dot > 0)
+            touching = bool(contact.all())
         # switching rule and Eq. (20) (terra.rheology.element_response) on the larger of state and memory
         p, p_dot = element_response(np.maximum(p_dyn, p_cell), z_el if touching else np.where(contact, z_el, 0.0),
                                     z_dot, rh)
