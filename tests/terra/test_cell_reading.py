@@ -103,3 +103,16 @@ def test_a_one_cell_step_becomes_a_c1_ramp_over_two_cells():
     y = np.full(3, ORIGIN[1] + 4.5 * H)
     got = read(values, np.array([x_old - 0.5 * H, x_old + 0.5 * H, x_old + 1.5 * H]), y)
     np.testing.assert_allclose(got, [0.0, 0.01, 0.02], rtol=0, atol=1e-15)
+
+
+def test_each_grid_reads_with_its_own_cell_counts():
+    """cell_stencil keeps each grid's cell counts (a cache per (n_x, n_y)): the same point beyond the far edge of a
+    5 x 5 grid, inside a 12 x 9 grid, and again for the 5 x 5 grid reads with each grid's edge and row length."""
+    x, y = np.array([0.85]), np.array([0.25])          # 0.35 m beyond the 5 x 5 grid of 0.1 m cells
+    small = cell_stencil(x, y, (0.0, 0.0), 0.1, (5, 5))
+    large = cell_stencil(x, y, (0.0, 0.0), 0.1, (12, 9))
+    again = cell_stencil(x, y, (0.0, 0.0), 0.1, (5, 5))
+    assert small.outside[0] == 1.0 and large.outside[0] == 0.0       # all virgin beyond the small grid's edge
+    # the nearest cell in the large grid, (i, j) = (8, 2), at the flat index i n_y + j
+    assert large.cells[4, 0] == 8 * 9 + 2 and np.isclose(large.weights[:, 0].sum(), 1.0)
+    assert np.array_equal(again.cells, small.cells) and np.array_equal(again.weights, small.weights)
