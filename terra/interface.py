@@ -503,6 +503,7 @@ class RheologicalContact(_SoftSoilBase):
         p_cell = np.where(memory.z_u > 0, np.maximum(memory.p_u, rh.mu_p), rh.mu_p)
         # steady state of Eq. (21), p_qs (terra.rheology_curves.quasi_static_pressure), at the present depth
         p_in = np.maximum(p_cell, self._p_qs(z_el))
+        # the element is loaded in the soil (z > 0), or at the surface while pressing in (z >= 0, z' > 0)
         contact = geo.z > 0
         touching = bool(contact.all())
         if not touching:
