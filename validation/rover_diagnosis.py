@@ -52,7 +52,7 @@ def held_out_residuals(setup, held_out) -> dict:
         measured = np.asarray(setup.columns[c], dtype=float)[held_out.rows]
         predicted = np.asarray(held_out.predicted[c], dtype=float)
         # e_i = measured - predicted (NaN where either is missing)
-        out[c] = np.where(np.isfinite(measured) & np.isfinite(predicted), measured - predicted, np.nan)
+        out[c] = measured - predicted
     return out
 
 

@@ -63,6 +63,7 @@ Lambda     ``lr.statistic``    likelihood-ratio statistic                       
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 
@@ -269,12 +270,13 @@ class RoverLoopResult:
         """The accepted effects, in order."""
         return self.final.effects
 
-    @property
+    @functools.cached_property
     def baseline_diagnosis(self) -> list:
-        """:func:`validation.rover_diagnosis.rover_diagnosis` of the baseline's held-out residuals."""
+        """:func:`validation.rover_diagnosis.rover_diagnosis` of the baseline's held-out residuals (computed once:
+        loop.json, the report and the CLI read it)."""
         return rover_diagnosis(self.setup, self.baseline_held_out)
 
-    @property
+    @functools.cached_property
     def final_diagnosis(self) -> list:
         """The same diagnosis of the final model's held-out residuals."""
         return rover_diagnosis(self.setup, self.final_held_out)

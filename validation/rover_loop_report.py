@@ -353,10 +353,8 @@ def _summary(result) -> str:
         text += (f" Sinkage, held out: {1e3 * result.baseline_held_out.rms_sinkage:.2f} -> "
                  f"{1e3 * result.final_held_out.rms_sinkage:.2f} mm.")
     ind = indication(result)
-    if ind is not None:
-        text += f" {ind.sentence()[0].upper()}{ind.sentence()[1:]}."
-    left = unexplained_sentence(result.final_diagnosis)
-    text += f" {left[0].upper()}{left[1:]}."
+    for sentence in ([] if ind is None else [ind.sentence()]) + [unexplained_sentence(result.final_diagnosis)]:
+        text += f" {sentence[0].upper()}{sentence[1:]}."
     note = power_note(int(s.columns["slip"].size))
     text += f" Runtime {result.runtime_s:.0f} s ({result.evaluations} solver iterations)."
     return text + ("" if note is None else f" Note: {note}.")
