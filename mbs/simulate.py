@@ -434,9 +434,13 @@ def _check_inputs(system, t_span, q0, u0, z0, extra_names, method, rtol, atol):
             raise ValueError(f"{name} must be {n} finite numbers {tuple(names)}, got {v.tolist()}")
     if system.floating and abs(np.linalg.norm(q0[3:7]) - 1.0) > 1e-6:
         raise ValueError(f"q0 quaternion e0..e3 must have unit norm, got |e| = {np.linalg.norm(q0[3:7]):.6g}")
-    if not (rtol > 0 and atol > 0):
-        raise ValueError(f"rtol and atol must be > 0, got rtol={rtol!r}, atol={atol!r}")
-    return t0, t1, np.concatenate((q0, u0, z0))
+    y0 = np.concatenate((q0, u0, z0))
+    atol_array = np.asarray(atol, dtype=float)
+    if not (rtol > 0 and atol_array.shape in ((), y0.shape) and np.all(atol_array > 0)
+            and np.all(np.isfinite(atol_array))):
+        raise ValueError(f"rtol and atol must be > 0 (atol a finite number, or one per state: {y0.size}), got "
+                         f"rtol={rtol!r}, atol={atol!r}")
+    return t0, t1, y0
 
 
 def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(), prescribed=None,
@@ -468,7 +472,9 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         atol 1e-10 when contacts toggle at the tolerance level; see docs/mbs.md), ``"BDF"``, ``"Radau"``,
         ``"RK45"``, ``"RK23"``.
     rtol, atol, max_step, first_step : float
-        Solver tolerances and step limits (as in :func:`scipy.integrate.solve_ivp`).
+        Solver tolerances and step limits (as in :func:`scipy.integrate.solve_ivp`); ``atol`` may also be one
+        value per state of y = [q, u, z] (e.g. a velocity state in m/s held to another tolerance than a position
+        in m).
     t_eval : array_like, optional
         Times at which to store the solution (dense output); default: every solver step.
     outputs : bool

@@ -194,6 +194,13 @@ class Integration:
     (:meth:`rovers.coupling.RoverCoupling.many`). The three False: the reference path.
     ``min_mean_step`` [s]: a chunk whose accepted steps average less than this has stalled; it fails (the next
     integrator of ``fallback`` retries it; after the last the run stops ``failed``) instead of grinding on.
+    ``rate_time`` [s]: the absolute tolerance of the speeds u (m/s, rad/s) is ``atol / rate_time``, that of the
+    coordinates q (m, rad) and the extra states z ``atol`` (:meth:`state_atol`; for every integrator of the chunk,
+    ``fallback`` included): a speed error of atol / rate_time moves a coordinate by atol in rate_time. The
+    default 1 s holds every state to atol. A shorter one trades accuracy for speed (as a multibody code that
+    error-tests the positions only): 0.01 s gives MER flat 20 s 30 % fewer right-hand sides, and 2-5 times the
+    error against an rtol 1e-6 run (chassis travel 0.14 mm instead of 0.055 mm, slip 2.3e-4 instead of 1.4e-5,
+    wheel loads 3.6 % instead of 1.2 %; benchmarks/bench_rover_tolerances.py, docs/rovers.md).
 
     Examples
     --------
@@ -213,6 +220,23 @@ class Integration:
     carry_step: bool = True
     batched_loads: bool = True
     min_mean_step: float = 5e-5
+    rate_time: float = 1.0
+
+    def __post_init__(self):
+        if not (math.isfinite(self.rate_time) and self.rate_time > 0):
+            raise ValueError(f"Integration.rate_time must be a finite time > 0 s, got {self.rate_time!r}")
+
+    def state_atol(self, atol: float, n_q: int, n_u: int, n_z: int) -> np.ndarray:
+        """The absolute tolerance of each state of y = [q, u, z]: ``atol`` for q and z, ``atol / rate_time`` for u.
+
+        Examples
+        --------
+        >>> Integration(rate_time=0.01).state_atol(1e-5, 2, 1, 1).tolist()
+        [1e-05, 1e-05, 0.001, 1e-05]
+        """
+        tolerance = np.full(n_q + n_u + n_z, float(atol))
+        tolerance[n_q:n_q + n_u] = atol / self.rate_time
+        return tolerance
 
 
 @dataclass(frozen=True)

@@ -112,6 +112,9 @@ def test_prescribed_steering_angle_is_followed():
     ({"u0": [np.nan]}, "u0 must be 1 finite"),
     ({"method": "Euler"}, "method must be one of"),
     ({"rtol": 0.0}, "rtol and atol"),
+    ({"atol": [1e-9, 1e-9, 1e-9]}, "one per state: 2"),
+    ({"atol": [1e-9, -1e-9]}, "rtol and atol must be > 0"),
+    ({"atol": [1e-9, np.inf]}, "rtol and atol must be > 0"),
     ({"z0": [1.0]}, "z0 must be 0"),
 ])
 def test_bad_simulate_input(kwargs, match):
@@ -137,3 +140,13 @@ def test_max_steps_stops_a_stalled_run_and_keeps_the_steps():
     assert r.t.size == 6 and r.t[-1] < 10.0
     with pytest.raises(ValueError, match="max_steps must be a positive integer"):
         mbs.simulate(system_of("pendulum"), (0.0, 1.0), [0.3], [0.0], max_steps=0)
+
+
+def test_a_per_state_atol_is_the_solver_s():
+    """atol as one value per state: equal values give the scalar's run bit for bit; a looser speed tolerance
+    alone lets the solver take fewer steps (it reaches the error test)."""
+    system = system_of("pendulum")
+    runs = [mbs.simulate(system, (0.0, 2.0), [0.3], [0.0], method="BDF", rtol=1e-4, atol=atol)
+            for atol in (1e-8, [1e-8, 1e-8], [1e-8, 1e-2])]
+    assert np.array_equal(runs[0].y, runs[1].y) and runs[0].nfev == runs[1].nfev
+    assert runs[2].nfev < runs[0].nfev
