@@ -18,7 +18,7 @@ HELP = "write the validation report (report.html with inline plots, report.json)
 #: (key, title, "module:function") in report order
 SECTIONS = (
     ("soil", "1. Soil parameters and provenance", "validation.report_terra:soil_section"),
-    ("terra", "2. terra checked against the equations", "validation.report_terra:terra_section"),
+    ("terra", "2. terra checked against the equations", "validation.report_terra_laws:terra_section"),
     ("measured", "3. Measured single-wheel data vs model, and the loop", "validation.report_terra:measured_section"),
     ("selftest", "3b. The loop on synthetic data with hidden effects", "validation.loop_selftest:selftest_section"),
     ("single_wheel", "4. Dynamic single-wheel testbed vs standalone TPM (Figs. 8-11)",
@@ -27,7 +27,7 @@ SECTIONS = (
      "validation.report_rovers:rovers_section"),
     ("rover_level", "5b. Rover-level validation: Scarecrow on Dumont Dunes",
      "validation.report_rovers:rover_level_section"),
-    ("derivation", "6. Derivation summary (mbs)", "validation.report_rovers:derivation_section"),
+    ("derivation", "6. Derivation summary (mbs)", "validation.report_derivation:derivation_section"),
 )
 
 
