@@ -16,7 +16,7 @@ import numpy as np
 from rovers import strict_json
 from validation import html as H
 from validation.acceptance import delta_aic
-from validation.loop_report import diagnosis_table
+from validation.loop_tables import diagnosis_table
 from validation.rover_diagnosis import structured_pairs, unexplained_sentence
 from validation.rover_indication import fails_paired_test_alone, indication, no_indication_reason
 from validation.rover_loop import POWER_SLOPES, SLIP_SCALE, power_note
