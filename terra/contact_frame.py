@@ -77,6 +77,9 @@ class ContactGeometry:
         Wheel centres, m.
     rotation : ndarray, shape (k, 3, 3)
         Carrier-to-world rotations.
+    memory : terra.terrain.SoilMemory or None
+        What the soil remembers at the lowest rim points' (x, y), read with the height there from one reading of a
+        terrain's cells (a terrain with ``height_and_memory``); None for a terrain without memory.
 
     Examples
     --------
@@ -96,6 +99,7 @@ class ContactGeometry:
     omega: np.ndarray
     centre: np.ndarray
     rotation: np.ndarray
+    memory: object = None
 
 
 def contact_geometry(positions, rotations, velocities, angular_velocities, radius: float,
@@ -112,7 +116,7 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     radius : float
         Wheel radius r, m.
     terrain : terrain
-        Anything with ``normal(x, y)`` and ``height(x, y)`` (:mod:`terra.terrain`).
+        Anything with ``normal(x, y)`` and ``height(x, y)``, or ``height_and_memory(x, y)`` (:mod:`terra.terrain`).
 
     Returns
     -------
@@ -137,7 +141,12 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     q = c - radius * d
     q_x, q_y = q[:, 0], q[:, 1]
     n = terrain.normal(q_x, q_y)
-    h = terrain.height(q_x, q_y)
+    height_and_memory = getattr(terrain, "height_and_memory", None)
+    if height_and_memory is None:
+        h, memory = terrain.height(q_x, q_y), None
+    else:
+        # a terrain with memory: the height and the soil memory at (q_x, q_y) from one reading of its cells
+        h, memory = height_and_memory(q_x, q_y)
     # penetration of the lowest rim point below the tangent plane through (q_x, q_y, h(q))
     z = (h - q[:, 2]) * n[:, 2]
     e_x = cross_rows(y_w, n)
@@ -148,7 +157,7 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     v_c = _add(np.asarray(velocities, dtype=float)[:, :, None] * frame, axis=1)
     return ContactGeometry(point=q + z[:, None] * n, frame=frame, z=z, v_x=v_c[:, 0], v_y=v_c[:, 1], v_n=v_c[:, 2],
                            omega=_add(np.asarray(angular_velocities, dtype=float) * y_w, axis=1), centre=c,
-                           rotation=rotation)
+                           rotation=rotation, memory=memory)
 
 
 #: half-width delta of the C^1 corner where the slip saturates at +-1 (see :func:`regularised_slip`)

@@ -166,9 +166,12 @@ class _SoftSoilBase(GroundContact):
         return SoilConstants.stack([self._soil_constants(s) for s in soils])
 
     @staticmethod
-    def _memory(terrain, pts):
-        """What the soil under the contact points remembers (:class:`terra.terrain.SoilMemory`)."""
-        return terrain.soil_memory(pts[:, 0], pts[:, 1])
+    def _memory(terrain, geo):
+        """What the soil under the contact points P remembers (:class:`terra.terrain.SoilMemory`): the reading at
+        the lowest rim points q where P = q + z n has their x and y (a vertical normal), else read at P."""
+        if geo.memory is not None and not geo.frame[:, :2, 2].any():
+            return geo.memory
+        return terrain.soil_memory(geo.point[:, 0], geo.point[:, 1])
 
     def _ratios(self, geo, states, theta_1):
         """Rolling and slip ratios the shear laws see (:mod:`terra.combined_shear`; with the transient shear those of
@@ -216,7 +219,7 @@ class _SoftSoilBase(GroundContact):
         z, theta_1 = self._entry_angle(geo) if entry is None else entry
         pts = geo.point
         if memory is None:
-            memory = self._memory(terrain, pts)
+            memory = self._memory(terrain, geo)
         sc = self._soils(terrain, pts)
         rolling, slip_x, slip_y, rates = self._ratios(geo, states, theta_1)
         # the leading side follows the travel (terra.contact_frame.travel_weight); the shear the slip velocity
@@ -549,7 +552,7 @@ class RheologicalContact(_SoftSoilBase):
 
     def _soil_result(self, geo, states, terrain, memory=None, p=None, exit_shear=False, entry=None) -> _SoilResult:
         if memory is None:
-            memory = self._memory(terrain, geo.point)
+            memory = self._memory(terrain, geo)
         if entry is None:
             entry = self._entry_angle(geo)
         if p is None:
@@ -557,7 +560,7 @@ class RheologicalContact(_SoftSoilBase):
         return self._evaluate_soil(geo, states, terrain, self._law_factory(p), memory, exit_shear, entry)
 
     def _forces(self, geo, states, terrain) -> ContactParts:
-        memory = self._memory(terrain, geo.point)
+        memory = self._memory(terrain, geo)
         p_dyn = self.state_layout.take(states, "p_dyn")
         entry = self._entry_angle(geo)
         p, p_dot = self._element(geo, p_dyn, memory, entry[1])

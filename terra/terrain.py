@@ -459,7 +459,16 @@ class DeformableTerrain:
 
     def soil_memory(self, x, y) -> SoilMemory:
         """:meth:`loading_state` and :meth:`shear_history` in one :class:`SoilMemory` (one reading)."""
-        z_s, z_u, p_u, k_u, h_x, h_y = self._read(x, y, slice(0, 6))
+        return self._memory_of(self._read(x, y, slice(0, 6)))
+
+    def height_and_memory(self, x, y):
+        """(:meth:`height`, :meth:`soil_memory`) at (x, y) from one reading of the cells (the same numbers)."""
+        fields = self._read(x, y, slice(0, 6))
+        return self.surface.height(x, y) - fields[0], self._memory_of(fields)
+
+    def _memory_of(self, fields) -> SoilMemory:
+        """The :class:`SoilMemory` of the fields (z_s, z_u, p_u, k_u, h_x, h_y) read by :meth:`_read`."""
+        z_s, z_u, p_u, k_u, h_x, h_y = fields
         return SoilMemory(np.maximum(z_s, 0.0), z_u, p_u, np.where(z_u > 0.0, k_u, self.repetitive_loading.k_0),
                           h_x, h_y, self.repetitive_loading.shear_reload)
 
