@@ -77,6 +77,10 @@ class ContactGeometry:
         Wheel centres, m.
     rotation : ndarray, shape (k, 3, 3)
         Carrier-to-world rotations.
+    in_contact : ndarray of bool, shape (k,)
+        z > 0: the wheel is in the soil.
+    touching : bool
+        Every wheel is in the soil (``in_contact.all()``).
     memory : terra.terrain.SoilMemory or None
         What the soil remembers at the lowest rim points' (x, y), read with the height there from one reading of a
         terrain's cells (a terrain with ``height_and_memory``); None for a terrain without memory.
@@ -99,6 +103,8 @@ class ContactGeometry:
     omega: np.ndarray
     centre: np.ndarray
     rotation: np.ndarray
+    in_contact: np.ndarray
+    touching: bool
     memory: object = None
 
 
@@ -155,9 +161,10 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     frame = np.concatenate([e_x[:, :, None], e_y[:, :, None], n[:, :, None]], axis=2)
     # v_x = v.e_x, v_y = v.e_y, v_n = v.n (one product with the frame)
     v_c = _add(np.asarray(velocities, dtype=float)[:, :, None] * frame, axis=1)
+    in_contact = z > 0
     return ContactGeometry(point=q + z[:, None] * n, frame=frame, z=z, v_x=v_c[:, 0], v_y=v_c[:, 1], v_n=v_c[:, 2],
                            omega=_add(np.asarray(angular_velocities, dtype=float) * y_w, axis=1), centre=c,
-                           rotation=rotation, memory=memory)
+                           rotation=rotation, in_contact=in_contact, touching=bool(in_contact.all()), memory=memory)
 
 
 #: half-width delta of the C^1 corner where the slip saturates at +-1 (see :func:`regularised_slip`)

@@ -77,8 +77,9 @@ from terra.multipass import RepetitiveLoading, reloading_pressure
 from terra.protocol import ContactOutputs, ContactParts, GroundContact, StateLayout, WheelState  # noqa: F401
 from terra.quadrature import KinkedLaw
 from terra.rheology import RheologicalSoil, element_response, fresh_state
-from terra.rheology_curves import quasi_static_pressure
+from terra.rheology_curves import quasi_static_curve as _quasi_static_curve, quasi_static_pressure  # noqa: F401
 from terra.rigid_contact import RigidGroundContact  # noqa: F401  (re-exported: one model per module)
+from terra.terrain import DeformableTerrain, Terrain
 from terra.transient_shear import deflection_rate, relaxation_length, rim_speed_scale, transient_slip_ratio
 
 __all__ = ["WheelState", "ContactOutputs", "GroundContact", "StateLayout", "SoftSoilContact", "RheologicalContact",
@@ -102,31 +103,6 @@ class _SoilResult:
     z_s: np.ndarray
     deflection_rate: object
     exit_shear: object
-
-
-def _quasi_static_curve(rheology: RheologicalSoil):
-    """The quasi-static curve p_qs(z) of ``rheology`` (:func:`terra.rheology_curves.quasi_static_pressure`, the same
-    numbers) as a function of z alone, for the contact's hot path: with mu_p <= 0 the curve is <= 0 wherever
-    z <= 0, so the clamp at 0 alone is the law there (no mask).
-
-    Examples
-    --------
-    >>> from terra.rheology import RheologicalSoil
-    >>> soil = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=-1.2e3)
-    >>> z = np.array([-0.01, 0.0, 0.0005, 0.002])
-    >>> bool(np.array_equal(_quasi_static_curve(soil)(z), quasi_static_pressure(z, soil)))
-    True
-    """
-    c_f, mu_v, mu_p, c_sum = rheology.c_f, rheology.mu_v, rheology.mu_p, rheology.c_f + rheology.mu_v
-    if mu_p > 0.0:
-        def p_qs(z):
-            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) for z > 0, else 0
-            return np.where(z > 0.0, np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0), 0.0)
-    else:
-        def p_qs(z):
-            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) (<= 0 for z <= 0)
-            return np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0)
-    return p_qs
 
 
 class _SoftSoilBase(GroundContact):
@@ -159,6 +135,8 @@ class _SoftSoilBase(GroundContact):
 
     def _soils(self, terrain, pts) -> SoilConstants:
         """Constants of the soil under each wheel: one set if all wheels share the soil (the common case)."""
+        if type(terrain) in (Terrain, DeformableTerrain) and not callable(terrain.soil_map):
+            return self._soil_constants(terrain.soil_map)       # one soil everywhere (terrain.soil(x, y) is it)
         soils = [terrain.soil(x, y) for x, y in pts[:, :2].tolist()]
         first = soils[0]
         if all(s is first for s in soils):
@@ -184,7 +162,7 @@ class _SoftSoilBase(GroundContact):
         # the deflection (u_bar_x, u_bar_y): adjacent columns of the states (StateLayout _SHEAR_STATES)
         first = self.state_layout.index("shear_x")
         u_bar = states[:, first:first + 2]
-        contact = geo.z > 0
+        contact = geo.in_contact
         # rim-speed scale D = max(|r omega|, v_floor) and rolling ratio rho = r omega / D (terra.combined_shear; the
         # slip ratios are those of the deflection below)
         D = rim_speed_scale(rim, self.speed_floor)
@@ -195,7 +173,7 @@ class _SoftSoilBase(GroundContact):
         np.subtract(rim, geo.v_x, out=v_s[:, 0])
         if self.lateral is not None:
             v_s[:, 1] = geo.v_y
-        if not contact.all():
+        if not geo.touching:
             v_s[~contact] = 0.0
         # u_bar' = v_s - (D / L) u_bar; the laws see s = (1 - beta) u_bar / L + beta v_s / D
         D, L = D[:, None], L[:, None]
@@ -270,7 +248,7 @@ class _SoftSoilBase(GroundContact):
         # (one rate array is fresh: handed over as it is)
         state_dot = (rates[0] if len(rates) == 1 else np.concatenate(rates, axis=1)) if rates else np.zeros((k, 0))
         if self.wheel.grouser_count:
-            arc = res.theta_1 + self.exit_angle * (geo.z > 0) if self.exit_angle else res.theta_1
+            arc = res.theta_1 + self.exit_angle * geo.in_contact if self.exit_angle else res.theta_1
             grousers = self.wheel.grouser_count * arc / (2 * np.pi)
         else:
             grousers = np.zeros(k)
@@ -417,10 +395,10 @@ class SoftSoilContact(_SoftSoilBase):
 
     def _forces(self, geo, states, terrain) -> ContactParts:
         res = self._soil_result(geo, states, terrain)
-        contact = geo.z > 0
+        contact = geo.in_contact
         # soil pushes, never pulls: damping only while in contact, total normal force >= 0
         F_n = np.maximum(res.F_z - self.damping * geo.v_n, 0.0)
-        if contact.all():
+        if geo.touching:
             return self._parts(geo, res, F_n, res.p_bottom, None)
         return self._parts(geo, res, np.where(contact, F_n, 0.0), np.where(contact, res.p_bottom, 0.0), None)
 
@@ -507,10 +485,9 @@ class RheologicalContact(_SoftSoilBase):
         # steady state of Eq. (21), p_qs (terra.rheology_curves.quasi_static_pressure), at the present depth
         p_in = np.maximum(p_cell, self._p_qs(z_el))
         # the element is loaded in the soil (z > 0), or at the surface while pressing in (z >= 0, z' > 0)
-        contact = geo.z > 0
-        touching = bool(contact.all())
+        contact, touching = geo.in_contact, geo.touching
         if not touching:
-            contact |= (geo.z >= 0) & (z_dot > 0)
+            contact = contact | ((geo.z >= 0) & (z_dot > 0))
             touching = bool(contact.all())
         # switching rule and Eq. (20) (terra.rheology.element_response) on the larger of state and memory
         p, p_dot = element_response(np.maximum(p_dyn, p_cell), z_el if touching else np.where(contact, z_el, 0.0),
@@ -565,5 +542,5 @@ class RheologicalContact(_SoftSoilBase):
         entry = self._entry_angle(geo)
         p, p_dot = self._element(geo, p_dyn, memory, entry[1])
         res = self._soil_result(geo, states, terrain, memory, p, entry=entry)
-        F_n = np.where(geo.z > 0, np.maximum(res.F_z, 0.0), 0.0)
+        F_n = np.maximum(res.F_z, 0.0) if geo.touching else np.where(geo.in_contact, np.maximum(res.F_z, 0.0), 0.0)
         return self._parts(geo, res, F_n, p_dyn.copy(), p_dot[:, None])

@@ -288,7 +288,7 @@ class GroundContact:
         if turning_back.any():
             backwards = (regularised_slip(geo.v_x, geo.omega, self.radius, self.speed_floor)[1] < 0.5) & turning_back
             slip = np.where(backwards, -slip, slip)
-        out = ContactOutputs(in_contact=geo.z > 0, slip=slip, slip_angle=beta,
+        out = ContactOutputs(in_contact=geo.in_contact, slip=slip, slip_angle=beta,
                              sinkage=np.maximum(geo.z, 0.0), rut_depth=parts.rut_depth,
                              entry_angle=parts.entry_angle, grousers_in_contact=parts.grousers_in_contact,
                              contact_point=geo.point, contact_frame=geo.frame, normal_force=parts.F_z,

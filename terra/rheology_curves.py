@@ -7,7 +7,8 @@ advance rather than by a wheel's dynamics:
 * the closed form Eq. (22) (errata form): p_dyn at constant sinkage velocity from virgin soil at p_dyn = 0;
 * the quasi-static curve p_qs(z), the steady state of Eq. (21) at vanishing rate, straight with slope
   c_f mu_v / (c_f + mu_v) and a threshold sinkage z_0 = -mu_p / mu_v where a convex fit (mu_p < 0) starts to
-  carry (:func:`quasi_static_law` carries that kink for the contact quadrature);
+  carry (:func:`quasi_static_law` carries that kink for the contact quadrature; :func:`quasi_static_curve` is the
+  same curve as a function of z alone, for the rover's contact);
 * the steady part of Eq. (22), linear in the rate, at the rate z' = v tan(theta) the front of a wheel rolling at
   speed v imposes: the pressure law of a rolling wheel on the rheological soil.
 
@@ -192,4 +193,46 @@ def quasi_static_pressure(z, soil: RheologicalSoil):
     z = np.asarray(z, dtype=float)
     # steady state of Eq. (21): 0 = -(c_f+mu_v) p + c_f mu_v z + c_f mu_p (no tension: p >= 0)
     p_qs = np.where(z > 0.0, np.maximum(soil.c_f * (soil.mu_v * z + soil.mu_p) / (soil.c_f + soil.mu_v), 0.0), 0.0)
+    return p_qs
+
+
+def quasi_static_curve(rheology: RheologicalSoil):
+    r"""The quasi-static curve p_qs(z) of ``rheology`` (:func:`quasi_static_pressure`, the same numbers) as a
+    function of z alone, for the contact's hot path (:class:`terra.interface.RheologicalContact`; moved here from
+    :mod:`terra.interface`): with mu_p <= 0 the curve is <= 0 wherever z <= 0, so the clamp at 0 alone is the law
+    there (no mask).
+
+    .. math::
+
+        p_{qs}(z) = \max\left(0, \frac{c_f (\mu_v z + \mu_p)}{c_f + \mu_v}\right) \quad (z > 0), \qquad
+        p_{qs}(z) = 0 \quad (z \le 0)
+
+    Steady state of Eq. (21) of the ASTRA 2006 paper.
+
+    Parameters
+    ----------
+    rheology : terra.rheology.RheologicalSoil
+
+    Returns
+    -------
+    callable
+        p_qs(z) on arrays of z [m], Pa.
+
+    Examples
+    --------
+    >>> from terra.rheology import RheologicalSoil
+    >>> soil = RheologicalSoil(c_f=2e8, eta=3e4, mu_v=1.2e6, mu_p=-1.2e3)
+    >>> z = np.array([-0.01, 0.0, 0.0005, 0.002])
+    >>> bool(np.array_equal(quasi_static_curve(soil)(z), quasi_static_pressure(z, soil)))
+    True
+    """
+    c_f, mu_v, mu_p, c_sum = rheology.c_f, rheology.mu_v, rheology.mu_p, rheology.c_f + rheology.mu_v
+    if mu_p > 0.0:
+        def p_qs(z):
+            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) for z > 0, else 0
+            return np.where(z > 0.0, np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0), 0.0)
+    else:
+        def p_qs(z):
+            # steady state of Eq. (21): p_qs = max(0, c_f (mu_v z + mu_p) / (c_f + mu_v)) (<= 0 for z <= 0)
+            return np.maximum(c_f * (mu_v * z + mu_p) / c_sum, 0.0)
     return p_qs
