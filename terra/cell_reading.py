@@ -81,6 +81,8 @@ class CellStencil:
         The weight of the cells beyond the grid's edge, 1 - sum of ``weights`` (0 well inside the grid).
     shape : tuple
         The shape of the query points.
+    inside : bool
+        All nine cells of every point are in the grid (``outside`` is 0 everywhere).
 
     Examples
     --------
@@ -95,6 +97,7 @@ class CellStencil:
     weights: np.ndarray
     outside: np.ndarray
     shape: tuple
+    inside: bool = False
 
 
 def quadratic_bspline_weights(u):
@@ -177,7 +180,9 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     w[1] += 0.5
     np.multiply(0.5 * g, g, out=w[2])
     index = nearest.astype(int)[None] + _NEIGHBOURS                                     # (3, 2, N)
-    inside = 1.0 <= nearest.min() and nearest[0].max() <= n_x - 2 and nearest[1].max() <= n_y - 2
+    # all nine cells in the grid: 1 <= i <= n_x - 2 and 1 <= j <= n_y - 2 (the least and largest i, j)
+    (i_lo, j_lo), (i_hi, j_hi) = np.minimum.reduce(nearest, axis=1).tolist(), np.maximum.reduce(nearest, 1).tolist()
+    inside = 1.0 <= i_lo and 1.0 <= j_lo and i_hi <= n_x - 2 and j_hi <= n_y - 2
     if not inside:
         # near or beyond the grid's edge: the cells beyond it weigh 0 here (they count with the virgin value)
         in_grid = (index >= 0) & (index < n[None])
@@ -192,7 +197,7 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     else:
         outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - np.add.reduce(weights, axis=0))
         np.maximum(outside, 0.0, out=outside)
-    return CellStencil(cells, weights, outside, np.shape(x))
+    return CellStencil(cells, weights, outside, np.shape(x), inside)
 
 
 def read_cells(cells, stencil: CellStencil, virgin, complement=None):
@@ -221,5 +226,6 @@ def read_cells(cells, stencil: CellStencil, virgin, complement=None):
     taken *= stencil.weights
     # f = sum_ij v_ij B_i B_j, the cells beyond the edge at their virgin value
     read = np.add.reduce(taken, axis=1)
-    read += np.asarray(virgin, dtype=float)[:, None] * stencil.outside
+    if not stencil.inside:
+        read += np.asarray(virgin, dtype=float)[:, None] * stencil.outside
     return read.reshape((cells.shape[0],) + stencil.shape)
