@@ -151,7 +151,8 @@ def rear_image(theta_k, theta_1, theta_m, theta_2):
     (0.3, 0.2)
     """
     span = np.asarray(theta_1 - theta_m, dtype=float)
-    fraction = np.where(span > 0.0, (theta_1 - theta_k) / np.where(span > 0.0, span, 1.0), 1.0)
+    positive = span > 0.0
+    fraction = np.where(positive, (theta_1 - theta_k) / np.where(positive, span, 1.0), 1.0)
     # inverse Wong-Reece map: theta* = theta_1 - (theta + theta_2)/(theta_m + theta_2) (theta_1 - theta_m)
     theta = fraction * (theta_m + theta_2) - theta_2
     return theta
