@@ -41,6 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .code import NUMPY_NAMESPACE, compile_source
+from .coupling import StateBatch
+from .state import State
 from .quaternion import quaternion_rates, rotation_matrices
 from .system import PointState
 
@@ -90,13 +92,16 @@ class _Generated:
         self.const = np.asarray(layout.const_index, dtype=np.intp)
         self.const_value = np.asarray(layout.const_value, dtype=float)
         self.blocks = {b.name: b.offset for b in layout.blocks}
+        # one buffer row with the constant entries in place (copied into every row: cheaper than their scatter)
+        self._constants = np.zeros(self.size)
+        self._constants[self.const] = self.const_value
 
     def __call__(self, m: int, *args) -> np.ndarray:
         values = np.empty((self.n_var, m))
         for i, v in enumerate(self.fn(*args)):  # an output that does not depend on the columns is broadcast
             values[i] = v
         out = np.empty((m, self.size))
-        out[:, self.const] = self.const_value
+        out[:] = self._constants
         out[:, self.var] = values.T
         return out
 
@@ -133,6 +138,14 @@ class Columns:
     P_J: np.ndarray
     P_Jw: np.ndarray
     P_C: np.ndarray
+    world: PointState
+
+    def state_batch(self, times, qp, up) -> StateBatch:
+        """The states of the columns (``times`` (m,) their times; ``qp``, ``up`` the prescribed motion), what
+        ``loads.many`` gets (:class:`mbs.coupling.StateBatch`)."""
+        states = tuple(State(t, self.Q[k], self.U[k], self.Z[k], points, qp, up)
+                       for k, (t, points) in enumerate(zip(times, self.points)))
+        return StateBatch(states, self.world, self.U, self.Z)
 
 
 class ColumnBatch:
@@ -200,7 +213,7 @@ class ColumnBatch:
         qpl = qp.tolist()
         world, P_J, P_Jw, P_C = self._points_world(self.points(m, QJ, qpl), Q, R, u_ext)
         points = [PointState(world[0][k], world[1][k], world[2][k], world[3][k]) for k in range(m)]
-        return Columns(Q, U, Z, points, R, QJ, qpl, u_ext, ap, P_J, P_Jw, P_C)
+        return Columns(Q, U, Z, points, R, QJ, qpl, u_ext, ap, P_J, P_Jw, P_C, PointState(*world))
 
     def derivatives(self, c: "Columns", loads, n_extra: int) -> np.ndarray | None:
         """dy/dt (n, m) of the columns ``c`` with their ``loads`` (one per column), or None (a non-finite
@@ -221,7 +234,7 @@ class ColumnBatch:
     def energies_and_points(self, Y: np.ndarray, QP: np.ndarray, UP: np.ndarray):
         """Kinetic and gravitational potential energy (m,) [J] and the world positions of the points (m, n_points,
         3) [m] of the states Y (n, m); ``QP``, ``UP`` (n_p, m) the prescribed coordinates and rates at each (the
-        output samples of a run, :func:`mbs.simulate._outputs`; :meth:`mbs.system.System.energy` state by state).
+        output samples of a run, :func:`mbs.outputs.outputs`; :meth:`mbs.system.System.energy` state by state).
 
         .. math:: T = \\tfrac12 \\sum_b m_b v_b^2 + \\omega_b^T I_b \\omega_b,\\qquad V = -\\sum_b m_b\\, g\\cdot r_b
         """

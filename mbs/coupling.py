@@ -16,7 +16,9 @@ torques, the rates of the extra states and named outputs.
 A :class:`BatchedLoads` also evaluates a list of states in one call: mbs then hands it the finite-difference
 columns of a stiff solver's Jacobian (one state per column, all at the same time) and a chunk's output samples
 (``outputs=True``); it must return exactly what the single calls would (a test holds the rover coupling to
-that). An object without ``many`` is evaluated state by state.
+that). An object without ``many`` is evaluated state by state. mbs hands ``many`` a :class:`StateBatch` where it
+has the states' numbers stacked (the Jacobian's columns, the output samples): a sequence of states like any
+other, whose arrays (m, ...) a ``many`` may read instead of stacking the states again.
 
 Examples
 --------
@@ -37,12 +39,48 @@ True
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, Sequence, runtime_checkable
 
-if TYPE_CHECKING:  # annotations only: mbs.simulate imports this module
-    from mbs.simulate import Loads, State
+import numpy as np
 
-__all__ = ["LoadsFunction", "BatchedLoads"]
+from .system import PointState
+
+if TYPE_CHECKING:  # annotations only: mbs.simulate imports this module
+    from mbs.state import Loads, State
+
+__all__ = ["LoadsFunction", "BatchedLoads", "StateBatch"]
+
+
+@dataclass(frozen=True)
+class StateBatch(Sequence):
+    """The m states mbs hands to ``loads.many`` (a Jacobian's columns, a chunk's output samples): a sequence of
+    :class:`mbs.simulate.State`, and the same numbers stacked over the states, for a ``many`` that reads arrays
+    (``points``: a :class:`mbs.system.PointState` of (m, n_points, ...) arrays; ``u`` (m, n_u), ``z`` (m, n_z);
+    ``states[k].points.position`` is ``points.position[k]``, and so on).
+
+    Examples
+    --------
+    >>> from mbs.simulate import State
+    >>> pts = PointState(np.zeros((2, 1, 3)), np.tile(np.eye(3), (2, 1, 1, 1)), np.ones((2, 1, 3)), np.zeros((2, 1, 3)))
+    >>> u, z = np.array([[1.0], [2.0]]), np.zeros((2, 0))
+    >>> states = tuple(State(0.0, np.zeros(1), u[k], z[k], PointState(*(a[k] for a in (pts.position, pts.rotation,
+    ...                pts.velocity, pts.angular_velocity))), np.zeros(0), np.zeros(0)) for k in range(2))
+    >>> batch = StateBatch(states, pts, u, z)
+    >>> len(batch), float(batch[1].u[0]), batch.points.velocity.shape
+    (2, 2.0, (2, 1, 3))
+    """
+
+    states: tuple
+    points: PointState
+    u: np.ndarray
+    z: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.states)
+
+    def __getitem__(self, k):
+        return self.states[k]
 
 
 @runtime_checkable

@@ -32,93 +32,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable, Mapping
+from typing import Callable
 
 import numpy as np
 
 from .batch import ColumnBatch
 from .coupling import BatchedLoads
 from .jacobian import JacobianCache
-from .quaternion import to_euler, rotation_matrix
+from .outputs import outputs as _outputs
+from .quaternion import rotation_matrix
 from .stepping import _HUGE, _METHODS, _RhsFailure, integrate_steps
+from .state import Loads, State
 from .system import PointState, System, solve_spd
 
 __all__ = ["Loads", "State", "Event", "SimulationResult", "JacobianCache", "simulate", "constant", "rhs_function"]
-
-@dataclass(frozen=True)
-class State:
-    """What ``loads`` sees at one instant: time, q, u, extra states z, point kinematics (world axes).
-
-    Examples
-    --------
-    A double pendulum (rods 1 m and 0.8 m, point ``tip`` at the end of the second): the first State handed to
-    ``loads`` is the initial one, and the tip's world position is the closed form
-    -(l_1 sin q_1 + l_2 sin(q_1 + q_2), 0, l_1 cos q_1 + l_2 cos(q_1 + q_2)).
-
-    >>> import math
-    >>> from mbs.build import build_system
-    >>> from mbs.examples import double_pendulum
-    >>> seen = []
-    >>> def loads(t, state):
-    ...     seen.append(state)
-    ...     return Loads()
-    >>> result = simulate(build_system(double_pendulum(), cache=False), (0.0, 0.01), [0.2, -0.1], [0.0, 0.0],
-    ...                   loads=loads)
-    >>> first = seen[0]
-    >>> first.t, first.q.tolist(), first.z.size, first.points.position.shape
-    (0.0, [0.2, -0.1], 0, (1, 3))
-    >>> q1, q2 = 0.2, -0.1
-    >>> tip = [-(math.sin(q1) + 0.8 * math.sin(q1 + q2)), 0.0, -(math.cos(q1) + 0.8 * math.cos(q1 + q2))]
-    >>> np.allclose(first.points.position[0], tip, rtol=0.0, atol=1e-12)
-    True
-    """
-
-    t: float
-    q: np.ndarray
-    u: np.ndarray
-    z: np.ndarray
-    points: PointState
-    qp: np.ndarray
-    up: np.ndarray
-
-
-@dataclass(frozen=True)
-class Loads:
-    """What ``loads`` returns; every field optional (None = zero / none).
-
-    Attributes
-    ----------
-    point_force : array (n_points, 3)
-        Force applied at each point of interest, WORLD axes, N (order ``System.point_names``).
-    point_torque : array (n_points, 3)
-        Torque on each point's body, WORLD axes, N m.
-    joint_torque : mapping joint name -> float
-        Torque (N m) or force (N) along the joint axis, acting on the child (reaction on the parent).
-    extra_rate : array (n_extra,)
-        dz/dt of the extra states (required when there are extra states).
-    outputs : mapping name -> float
-        Named quantities recorded as time series in :attr:`SimulationResult.outputs`.
-
-    Examples
-    --------
-    A hinge torque equal to the gravity moment m g l sin(q) holds the 1 kg, 1 m pendulum at rest at 0.3 rad:
-
-    >>> import math
-    >>> import mbs.examples as ex
-    >>> def hold(t, state):
-    ...     tau = 1.0 * 9.81 * 1.0 * math.sin(state.q[0])
-    ...     return Loads(joint_torque={"hinge": tau}, outputs={"tau": tau})
-    >>> r = simulate(ex.pendulum_system(), (0.0, 1.0), [0.3], [0.0], loads=hold)
-    >>> np.allclose(r.y[:, -1], [0.3, 0.0], atol=1e-9), np.allclose(r.outputs["tau"], 9.81 * math.sin(0.3))
-    (True, True)
-    """
-
-    point_force: np.ndarray | None = None
-    point_torque: np.ndarray | None = None
-    joint_torque: Mapping[str, float] | None = None
-    extra_rate: np.ndarray | None = None
-    outputs: Mapping[str, float] | None = None
-
 
 @dataclass(frozen=True)
 class Event:
@@ -313,24 +240,25 @@ class _Problem:
             M, f = mechanics[0].copy(), mechanics[1].copy()
         else:
             ws.eom(qjl, qpl, u_ext.tolist())
-            M, f = s._mass_and_forcing(ws, R, u, up, ap)
+            M, f = s._mass_and_forcing(ws, R, u, up, ap, u_ext)
             if mechanics is not None:
                 mechanics.extend((M.copy(), f.copy()))
         if L is not None and (L.point_force is not None or L.point_torque is not None or L.joint_torque):
             f = f + s._load_forces(point_jacobians, R, L.point_force, L.point_torque, L.joint_torque)
+        n_q, n_qu = s.n_q, s.n_q + s.n_u
+        dy = np.empty(n_qu + self.n_extra)  # [dq/dt, du/dt, dz/dt], a new array at every call
         try:
-            udot = solve_spd(M, f)
+            dy[n_q:n_qu] = solve_spd(M, f)
         except np.linalg.LinAlgError as exc:
             raise _RhsFailure(f"singular mass matrix at t = {t:.6g} s ({exc})") from None
-        parts = [s.qdot(q, u, R), udot]
+        s._qdot_into(dy[:n_q], q, u, R)
         if self.n_extra:
             if L is None or L.extra_rate is None:
                 raise ValueError("loads must return Loads.extra_rate for the extra states")
             zd = np.asarray(L.extra_rate, dtype=float)
             if zd.shape != (self.n_extra,):
                 raise ValueError(f"Loads.extra_rate must have shape ({self.n_extra},), got {zd.shape}")
-            parts.append(zd)
-        dy = np.concatenate(parts)
+            dy[n_qu:] = zd
         if not math.isfinite(np.add.reduce(dy)):  # NaN or inf somewhere
             # a trial stage of a too-long step can leave the physical range: hand the solver a huge finite
             # derivative so that it rejects the step and retries shorter (NaN would poison its step control)
@@ -372,10 +300,9 @@ class _Problem:
         a batch it cannot take, or a model it does not apply to, goes column by column, the mechanics per
         column); else column by column."""
         if self._batch is not None:
-            c = self._batch.kinematics(t, Y, self.motion(t))
-            qp, up = self.motion(t)[:2]
-            states = [State(t, c.Q[k], c.U[k], c.Z[k], points, qp, up) for k, points in enumerate(c.points)]
-            dy = self._batch.derivatives(c, self.many(states), self.n_extra)
+            motion = self.motion(t)
+            c = self._batch.kinematics(t, Y, motion)
+            dy = self._batch.derivatives(c, self.many(c.state_batch([t] * Y.shape[1], *motion[:2])), self.n_extra)
             if dy is not None:
                 self.n_eval += Y.shape[1]
                 return dy
@@ -515,77 +442,3 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
         t_events={k: np.array(v) for k, v in t_events.items()}, outputs=out, n_rhs=problem.n_eval,
         step_size=problem.settled_step,
     )
-
-
-def _output_loads(problem: _Problem, t, y):
-    """The loads at every output sample (None where they fail), in one ``loads.many(states, outputs=True)`` call
-    when the loads are batched (:class:`mbs.coupling.BatchedLoads`); None without loads."""
-    if problem.loads is None:
-        return None
-    many = problem.many
-    if many is not None and problem.s.n_points:
-        problem.n_eval += t.size
-        try:
-            return many([problem._kinematics(t[k], y[:, k], problem.s._ws_rhs)[0] for k in range(t.size)],
-                        outputs=True)
-        except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError):
-            problem.n_eval -= t.size  # one sample failed: sample by sample below (NaN where it fails)
-    loads = []
-    for k in range(t.size):
-        try:
-            loads.append(problem.evaluate(t[k], y[:, k])[1])
-        except (_RhsFailure, ArithmeticError, ValueError, np.linalg.LinAlgError):
-            loads.append(None)
-    return loads
-
-
-def _outputs(problem: _Problem, t, y):
-    s = problem.s
-    names = []
-    if s.floating:
-        names += ["roll", "pitch", "yaw", "tilt"]
-    names += ["kinetic_energy", "potential_energy"]
-    names += [f"{p}_{c}" for p in s.point_names for c in "xyz"]
-    loads = _output_loads(problem, t, y)
-    columns = _mechanical_outputs(problem, t, y)
-    arr = np.column_stack(columns).reshape(t.size, len(names))
-    out = {n: arr[:, i].copy() for i, n in enumerate(names)}
-    user = {}
-    for k in range(t.size if loads is not None else 0):
-        L = loads[k]
-        for key, val in ((L.outputs or {}) if L is not None else {}).items():
-            column = user.get(key)
-            if column is None:  # NaN where a sample does not give the output
-                column = user[key] = np.full(t.size, np.nan)
-            column[k] = val
-    out.update(user)
-    return out
-
-
-def _mechanical_outputs(problem: _Problem, t, y) -> list:
-    """The columns (n_t,) or (n_t, k) of the outputs of the mechanics at the samples: roll, pitch, yaw, tilt
-    (floating base), the kinetic and potential energy, the world positions of the points; with the column batch
-    (:meth:`mbs.batch.ColumnBatch.energies_and_points`) in one evaluation of the generated code, else sample by
-    sample."""
-    s, cols = problem.s, []
-    if s.floating:
-        angles = []
-        for k in range(t.size):
-            R = rotation_matrix(y[3:7, k])
-            # tilt: angle between the base z axis and the world vertical
-            angles.append(list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))])
-        cols.append(np.array(angles).reshape(t.size, 4))
-    motions = [problem.motion(tk) for tk in t]
-    if problem._batch is not None:
-        QP, UP = (np.array([mo[i] for mo in motions]).reshape(t.size, s.n_p).T for i in (0, 1))
-        T, V, p = problem._batch.energies_and_points(y, QP, UP)
-        return cols + [T, V, p.reshape(t.size, -1)]
-    rows = []
-    for k in range(t.size):
-        q, u = y[: s.n_q, k], y[s.n_q: s.n_q + s.n_u, k]
-        qp, up, _ = motions[k]
-        row = list(s.energy(q, u, qp, up))
-        if s.n_points:
-            row += s.point_state(q, u, qp, up).position.ravel().tolist()
-        rows.append(row)
-    return cols + [np.array(rows).reshape(t.size, -1)]

@@ -274,9 +274,11 @@ class System:
         return self.joint_map.T @ tau
 
     # --- the equations (``ws``: the workspace whose buffers hold the current evaluation) --------------------
-    def _mass_and_forcing(self, ws, R, u, up, ap):
-        """M and f without external loads, from the eom buffer of ``ws`` (Kane's equations, mbs.kane)."""
-        u_ext = np.concatenate((u, up)) if self.n_p else u
+    def _mass_and_forcing(self, ws, R, u, up, ap, u_ext=None):
+        """M and f without external loads, from the eom buffer of ``ws`` (Kane's equations, mbs.kane); ``u_ext``
+        [u, u_p] when the caller has it."""
+        if u_ext is None:
+            u_ext = np.concatenate((u, up)) if self.n_p else u
         g_R = self.gravity if R is None else self.gravity @ R  # world -> root axes: R^T g
         nb = self.n_dyn
         if not self._diagonal or self._gyroscopic:  # body angular velocities (only the gyroscopic terms need them)
@@ -301,22 +303,30 @@ class System:
             W5[:, 3:] = w[:, :2]
             # Euler's gyroscopic term (omega x I omega)_i = (I_k - I_j) omega_j omega_k, (i, j, k) cyclic
             self._h_w -= self._dI_cyclic * W5[:, 1:4] * W5[:, 2:5]
-        Ju = ws.Ju
+        Ju = np.ascontiguousarray(ws.Ju)  # a copy without the prescribed columns: numpy's fast paths below
         # Kane: M = J^T diag(d) J, f = J^T h
         return Ju.T @ (self._dcol * Ju), Ju.T @ h
 
     def _load_forces(self, ws, R, point_force, point_torque, joint_torque):
         """Generalized forces of point loads (from the points buffer of ``ws``) and joint torques."""
-        n = self.n_u
+        n, npnt = self.n_u, self.n_points
         Q = np.zeros(n)
+        if point_force is not None and point_torque is not None and R is not None:
+            # world -> root axes of forces and torques in one product (the same numbers row by row)
+            FT_R = np.concatenate((np.reshape(point_force, (npnt, 3)), np.reshape(point_torque, (npnt, 3)))) @ R
+            F_R, T_R = FT_R[:npnt], FT_R[npnt:]
+        else:
+            F_R = T_R = None
         if point_force is not None:
-            F = np.asarray(point_force, dtype=float).reshape(self.n_points, 3)
-            F_R = F if R is None else F @ R  # world -> root axes: R^T F per row
+            if F_R is None:
+                F = np.asarray(point_force, dtype=float).reshape(npnt, 3)
+                F_R = F if R is None else F @ R  # world -> root axes: R^T F per row
             # generalized active force of a force at P: F . v_P,r
             Q += ws.P_J[:, :n].T @ F_R.ravel()
         if point_torque is not None:
-            T = np.asarray(point_torque, dtype=float).reshape(self.n_points, 3)
-            T_R = T if R is None else T @ R
+            if T_R is None:
+                T = np.asarray(point_torque, dtype=float).reshape(npnt, 3)
+                T_R = T if R is None else T @ R
             T_B = np.einsum("pji,pj->pi", ws.P_C, T_R)  # root -> body axes: C^T T
             # generalized active force of a torque on body b: T . omega_b,r
             Q += ws.P_Jw[:, :n].T @ T_B.ravel()
@@ -331,8 +341,10 @@ class System:
         w_R = np.einsum("pij,pj->pi", ws.P_C, (ws.P_Jw @ u_ext).reshape(npnt, 3))
         if R is None:
             return PointState(position=ws.P_r.copy(), rotation=ws.P_C.copy(), velocity=v_R, angular_velocity=w_R)
-        return PointState(position=q[:3] + ws.P_r @ R.T, rotation=np.matmul(R, ws.P_C), velocity=v_R @ R.T,
-                          angular_velocity=w_R @ R.T)
+        # root -> world axes of positions, velocities and angular velocities in one product (the same numbers)
+        world = np.concatenate((ws.P_r, v_R, w_R)) @ R.T
+        return PointState(position=q[:3] + world[:npnt], rotation=np.matmul(R, ws.P_C),
+                          velocity=world[npnt: 2 * npnt], angular_velocity=world[2 * npnt:])
 
     def _evaluate(self, q, u, qp, up, ap, point_force=None, point_torque=None, joint_torque=None):
         qj, R = self._split(q)
@@ -377,6 +389,15 @@ class System:
         if R is None:
             R = rotation_matrix(q[3:7])
         return np.concatenate((R @ u[0:3], quaternion_rate(q[3:7], u[3:6]), u[6:]))
+
+    def _qdot_into(self, out, q, u, R):
+        """:meth:`qdot` written into ``out`` (n_q,) (the right-hand side's state derivative, without a copy)."""
+        if not self.floating:
+            out[:] = u[: self.n_qj]
+            return
+        out[:3] = R @ u[0:3]
+        out[3:7] = quaternion_rate(q[3:7], u[3:6])
+        out[7:] = u[6:]
 
     def point_state(self, q, u, qp=None, up=None) -> PointState:
         """World-axes kinematics of every point of interest (see :class:`PointState`)."""

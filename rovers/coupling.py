@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mbs.coupling import StateBatch
 from mbs.simulate import Loads
 from rovers.drive import command_torques
 from rovers.result import WHEELS
@@ -285,15 +286,11 @@ class RoverCoupling:
         outputs only when asked for."""
         if self.ground is None:
             return [self(state.t, state) for state in states]
-        wp, m = self.rover.wheel_point, len(states)
-        P, C, V, W = (np.concatenate([getattr(st.points, name)[wp] for st in states])
-                      for name in ("position", "rotation", "velocity", "angular_velocity"))
-        S = np.concatenate([st.z[self._contact_z] for st in states])
+        m = len(states)
+        P, C, V, W, S, omega, x_i = self._stacked(states)
         t = states[0].t
         self._check(t, P)
         F, T, rates, out = self._distinct_contacts(t, P, C, V, W, S)
-        omega = np.stack([st.u[self.rover.spin_u] for st in states])
-        x_i = np.stack([st.z[self._drive_z] for st in states])
         T_m, x_dot = self._drives([st.t for st in states], omega, x_i, out["forward_speed"].reshape(m, 6))
         if outputs:
             n_z = self._contact_z.stop - self._contact_z.start
@@ -301,6 +298,22 @@ class RoverCoupling:
                                 {key: value[6 * k:6 * k + 6] for key, value in out.items()}, T_m[k], x_dot[k], True)
                     for k in range(m)]
         return self._many_loads(F.reshape(m, 6, 3), T.reshape(m, 6, 3), rates.reshape(m, -1), T_m, x_dot)
+
+    def _stacked(self, states):
+        """The six wheels' inputs of m states stacked, wheel by wheel: positions (6 m, 3), rotations (6 m, 3, 3),
+        velocities, angular velocities (6 m, 3), contact states (6 m n_states,), and the drives' spin rates and
+        integrators (m, 6); read from the arrays of an :class:`mbs.coupling.StateBatch` (the same numbers)."""
+        wp, spin = self.rover.wheel_point, self.rover.spin_u
+        if isinstance(states, StateBatch):
+            pts = states.points
+            P, C, V, W = (a[:, wp].reshape(-1, *a.shape[2:])
+                          for a in (pts.position, pts.rotation, pts.velocity, pts.angular_velocity))
+            return P, C, V, W, states.z[:, self._contact_z].ravel(), states.u[:, spin], states.z[:, self._drive_z]
+        P, C, V, W = (np.concatenate([getattr(st.points, name)[wp] for st in states])
+                      for name in ("position", "rotation", "velocity", "angular_velocity"))
+        S = np.concatenate([st.z[self._contact_z] for st in states])
+        return (P, C, V, W, S, np.stack([st.u[spin] for st in states]),
+                np.stack([st.z[self._drive_z] for st in states]))
 
     def _many_loads(self, F, T, contact_rates, T_m, x_dot) -> list:
         """The loads of m states without outputs, as :meth:`_loads` state by state (the same numbers), assembled

@@ -263,4 +263,12 @@ def command_torques(params: DriveParameters, mode: str, commanded, omega, x_i, v
         torque = np.clip(commanded, -params.max_torque, params.max_torque)
         return torque, np.zeros(np.shape(torque))
     omega_ref = reference_speed(params, commanded, v, radius)
-    return drive_torque(params, omega_ref, omega, x_i), integrator_rate(params, omega_ref, omega, x_i)
+    # drive_torque and integrator_rate with their common terms once (the same operations, the same numbers):
+    # PI speed law: T = K_p e + K_I x_I, e = omega_ref - omega
+    e = omega_ref - omega
+    unsaturated = params.k_p * e + params.k_i * np.asarray(x_i, dtype=float)
+    # conditional integration (Astrom & Hagglund 2006): freeze x_I while saturated and pushing outwards
+    winding = (np.abs(unsaturated) > params.max_torque) & (e * unsaturated > 0.0)
+    # motor saturation |T| <= T_max (np.clip's own operations without its argument checks)
+    torque = np.minimum(np.maximum(unsaturated, -params.max_torque), params.max_torque)
+    return torque, np.where(winding, 0.0, e)
