@@ -21,11 +21,49 @@ from __future__ import annotations
 
 import numpy as np
 from scipy import integrate
+from scipy.linalg import lapack
 
 __all__ = ["integrate_steps"]
 
+_GETRS = lapack.dgetrs  # what scipy.linalg.lu_solve calls for a real dense LU
+
+
+class _BDF(integrate.BDF):
+    """scipy's BDF, its dense LU solves (some 4 per step) sent straight to LAPACK ``getrs``, the routine
+    ``scipy.linalg.lu_solve`` calls (the same numbers), without lu_solve's wrappers (about 20 us a solve).
+
+    A right-hand side that is not finite raises ValueError, as lu_solve's check does; the LU factors are checked
+    where scipy makes them (``lu_factor``).
+
+    Examples
+    --------
+    >>> import mbs.examples as ex
+    >>> from mbs.simulate import simulate
+    >>> a = simulate(ex.pendulum_system(), (0.0, 1.0), [0.3], [0.0], method="BDF")
+    >>> b = integrate.solve_ivp(lambda t, y: [y[1], -9.81 * 1.0 / (1.0 + 2 * 0.01**2 / 12) * np.sin(y[0])],
+    ...                         (0.0, 1.0), [0.3, 0.0], method="BDF", rtol=1e-8, atol=1e-10)
+    >>> bool(np.allclose(a.y[:, -1], b.y[:, -1], atol=1e-6))
+    True
+    """
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        if not isinstance(self.J, np.ndarray) or self.J.dtype != np.float64:
+            return  # a sparse or complex problem: scipy's own solves
+        self.solve_lu = self._solve_dense
+
+    @staticmethod
+    def _solve_dense(LU, b):
+        if not np.isfinite(b).all():
+            raise ValueError("array must not contain infs or NaNs")
+        x, info = _GETRS(LU[0], LU[1], b, overwrite_b=True)
+        if info != 0:
+            raise ValueError(f"illegal value in {-info}-th argument of internal gesv|posv")
+        return x
+
+
 _METHODS = {"DOP853": integrate.DOP853, "RK45": integrate.RK45, "RK23": integrate.RK23,
-            "Radau": integrate.Radau, "BDF": integrate.BDF, "LSODA": integrate.LSODA}
+            "Radau": integrate.Radau, "BDF": _BDF, "LSODA": integrate.LSODA}
 _HUGE = 1e100  # stands in for a non-finite derivative (see mbs.simulate._Problem.evaluate)
 
 

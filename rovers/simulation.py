@@ -225,30 +225,31 @@ def prepare(scenario, rover) -> PreparedRun:
 
 
 class _Samples:
-    """The output samples of the chunks so far (what the stop rules read, and the run's output)."""
+    """The output samples of the chunks so far (what the stop rules read, and the run's output), kept as whole
+    arrays extended at every chunk (the stop rules read them after every chunk)."""
 
     def __init__(self, n_y: int):
-        self.t, self.y, self.outputs, self.gravity, self.n_y = [], [], [], [], n_y
+        self.t, self.y, self.gravity = np.zeros(0), np.zeros((n_y, 0)), np.zeros((0, 3))
+        self.outputs = {}
 
     def add(self, res, g):
-        first = 0 if not self.t else 1  # chunks share their boundary sample
+        first = 0 if not self.t.size else 1  # chunks share their boundary sample
         n = res.t.size - first
         if n <= 0:
             return
-        self.t.append(res.t[first:])
-        self.y.append(res.y[:, first:])
-        self.gravity.append(np.repeat(g[None], n, axis=0))
-        self.outputs.append(({k: np.asarray(v)[first:] for k, v in res.outputs.items()}, n))
+        before = self.t.size
+        self.t = np.concatenate((self.t, res.t[first:]))
+        self.y = np.concatenate((self.y, res.y[:, first:]), axis=1)
+        self.gravity = np.concatenate((self.gravity, np.repeat(np.asarray(g, dtype=float)[None], n, axis=0)))
+        # a key missing from a chunk (e.g. a chunk that failed before any output) is NaN there
+        for k in set(self.outputs) | set(res.outputs):
+            old = self.outputs.get(k, None)
+            new = np.asarray(res.outputs[k])[first:] if k in res.outputs else np.full(n, np.nan)
+            self.outputs[k] = new.copy() if old is None and not before else np.concatenate(
+                (np.full(before, np.nan) if old is None else old, new))
 
     def arrays(self):
-        t = np.concatenate(self.t) if self.t else np.zeros(0)
-        y = np.concatenate(self.y, axis=1) if self.y else np.zeros((self.n_y, 0))
-        keys = {k for chunk, _ in self.outputs for k in chunk}
-        # a key missing from a chunk (e.g. a chunk that failed before any output) is NaN there
-        out = {k: np.concatenate([chunk[k] if k in chunk else np.full(n, np.nan) for chunk, n in self.outputs])
-               for k in keys}
-        g = np.concatenate(self.gravity) if self.gravity else np.zeros((0, 3))
-        return t, y, out, g
+        return self.t, self.y, dict(self.outputs), self.gravity
 
 
 def run(prepared: PreparedRun, progress=None) -> RunOutput:
