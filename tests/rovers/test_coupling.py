@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import terra
-from mbs.coupling import BatchedLoads, LoadsFunction
+from mbs.coupling import BatchedLoads, LoadsFunction, StateBatch
 from mbs.simulate import rhs_function
 from terra.terrain import FlatSurface, Terrain
 from rovers.coupling import ExtraStates, RoverCoupling
@@ -138,3 +138,27 @@ def test_many_without_outputs_gives_each_states_own_loads(mer, command):
             assert np.allclose(getattr(batched, name), getattr(coupling(0.5, state), name), rtol=1e-12, atol=1e-9)
         assert batched.joint_torque == with_outputs.joint_torque and batched.outputs is None
         assert (batched.joint_torque is None) == (command is None)
+
+
+def test_many_reads_a_state_batch_as_it_reads_the_states_one_by_one(mer):
+    """mbs hands many() an mbs.coupling.StateBatch (the states and their stacked arrays; the Jacobian's columns,
+    the output samples): its loads are bit for bit those of the same states as a plain list. The batch's arrays
+    are made to disagree with its states in a copy, and then the loads must follow the arrays (they are read)."""
+    ground = SixWheelGround(TwoStateContact(mer.wheel), Terrain(FlatSurface(0.0), SAND))
+    coupling = RoverCoupling(mer, ground, mer.drive, DriveCommand("speed", (0.3,) * 6))
+    fun = rhs_function(mer.system, loads=coupling, prescribed=mer.prescribed(), extra_names=coupling.layout.names)
+    q0, u0 = mer.pressed_in_state(np.full(6, 0.02))
+    rng = np.random.default_rng(6)
+    Y = np.repeat(np.concatenate([q0, u0, coupling.initial_state()])[:, None], 4, axis=1)
+    Y[mer.system.n_q:] += 0.05 * rng.standard_normal((Y.shape[0] - mer.system.n_q, 4))
+    motion = fun.motion(0.5)
+    batch = fun._batch.kinematics(0.5, Y, motion).state_batch([0.5] * 4, *motion[:2])
+    assert isinstance(batch, StateBatch) and len(batch) == 4
+    for outputs in (False, True):
+        for a, b in zip(coupling.many(batch, outputs=outputs), coupling.many(list(batch), outputs=outputs)):
+            for name in ("point_force", "point_torque", "extra_rate"):
+                assert np.array_equal(getattr(a, name), getattr(b, name))
+            assert a.joint_torque == b.joint_torque and a.outputs == b.outputs
+    shifted = StateBatch(batch.states, batch.points, batch.u, batch.z + 1.0)   # arrays unlike the states
+    rates = [L.extra_rate for L in coupling.many(shifted)]
+    assert not np.allclose(rates, [L.extra_rate for L in coupling.many(batch)])
