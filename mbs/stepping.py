@@ -29,7 +29,7 @@ _GETRS = lapack.dgetrs  # what scipy.linalg.lu_solve calls for a real dense LU
 
 
 class _BDF(integrate.BDF):
-    """scipy's BDF, its dense LU solves (some 4 per step) sent straight to LAPACK ``getrs``, the routine
+    """scipy's BDF, its dense LU solves (about three per step) sent straight to LAPACK ``getrs``, the routine
     ``scipy.linalg.lu_solve`` calls (the same numbers), without lu_solve's wrappers (about 20 us a solve).
 
     A right-hand side that is not finite raises ValueError, as lu_solve's check does; the LU factors are checked
