@@ -13,7 +13,7 @@ ROWS = [line for line in TABLE.splitlines() if line.startswith("| ") and not lin
         and not line.startswith("| name |")]
 
 #: modules that implement equations; each public function must have a row
-LAW_MODULES = ["terra.pressure_sinkage", "terra.slip", "terra.shear_displacement", "terra.shear",
+LAW_MODULES = ["terra.pressure_sinkage", "terra.bekker_law", "terra.slip", "terra.shear_displacement", "terra.shear",
                "terra.stress_distribution", "terra.contact", "terra.steady_state", "terra.rigid_ground",
                "terra.rheology", "terra.rheology_curves", "terra.rheology_fit",
                "terra.multipass", "terra.cell_reading", "terra.lateral", "terra.batch_contact", "terra.quadrature",
