@@ -4,6 +4,7 @@ Steady-state rigid wheel on soft soil after Bekker, Wong–Reece and Janosi–Ha
 paper), the tractive prediction module, and rigid-ground friction. One module per law:
 
 - :mod:`terra.pressure_sinkage` — Bekker, Eq. 1
+- :mod:`terra.bekker_law` — Eq. 1 for a wheel (its width, the slip-sinkage exponent) as the law p(z) a contact takes
 - :mod:`terra.slip` — slip of driven and braked wheels, Eqs. 3–7
 - :mod:`terra.shear_displacement` — Eqs. 11–12
 - :mod:`terra.shear` — Janosi–Hanamoto, Eq. 13
@@ -23,9 +24,11 @@ paper), the tractive prediction module, and rigid-ground friction. One module pe
 - :mod:`terra.rheology_fit` — the rheological soil fitted to Bekker's Eq. 1
 - :mod:`terra.multipass` — Wong's unloading–reloading relation, rut depth
 - :mod:`terra.lateral` — side force at a slip angle (Ishigami et al. 2007)
-- :mod:`terra.terrain` — terrain shapes and the deformable terrain with ruts
+- :mod:`terra.surfaces` — terrain shapes (plane, slope, cosine bump) and their normal
+- :mod:`terra.terrain` — terrains on those shapes, and the deformable terrain with ruts
 - :mod:`terra.protocol` — the STI-style wheel–ground protocol (wheel state, outputs, base class)
 - :mod:`terra.interface` — its soft-soil implementations for multibody codes
+- :mod:`terra.soft_soil_base` — the evaluation they share (branch blend, transient shear, rut commit)
 - :mod:`terra.batch_contact` — the same contact laws fused into one pass over k wheels (the rover's hot path)
 - :mod:`terra.rigid_contact` — rigid ground for the interface (penalty normal force, μ–slip curve)
 - :mod:`terra.tydex` — TYDEX 1.3 files
