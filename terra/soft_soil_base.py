@@ -231,8 +231,9 @@ class _SoftSoilBase(GroundContact):
     def record_passes(self, positions, rotations, velocities, angular_velocities, terrain, lengths_behind) -> int:
         """:meth:`record_pass` of k wheels in one call (point states in the canonical order, arrays (k, 3), (k, 3, 3),
         (k, 3), (k, 3); ``lengths_behind`` (k,) m; steady exit shear): one contact geometry and one exit shear for
-        the k wheels, then each wheel's cells in turn, as k calls of :meth:`record_pass` in that order (test: the
-        same terrain to 1e-12). Returns the number of cells deepened."""
+        the k wheels, then the k wheels' cells at once (a terrain's ``record_passes``, else each wheel's in turn):
+        the terrain of k calls of :meth:`record_pass` in that order, bit for bit. Returns the number of cells
+        deepened."""
         if not hasattr(terrain, "record_pass"):
             return 0
         geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain)
@@ -246,11 +247,15 @@ class _SoftSoilBase(GroundContact):
         lowest = geo.point - geo.z[:, None] * geo.frame[:, :, 2]       # lowest rim points
         headings = np.arctan2(geo.frame[:, 1, 0], geo.frame[:, 0, 0])
         unloading, width, lengths = self._unloading(terrain), self._width(), np.asarray(lengths_behind, dtype=float)
+        virgins = [self._virgin(terrain.soil(x, y)) for x, y in lowest[:, :2].tolist()]
+        if hasattr(terrain, "record_passes"):
+            # the k ruts at once (terra.terrain.DeformableTerrain.record_passes: the same cells as k record_pass)
+            return terrain.record_passes(lowest, geo.frame[:, :, 2], headings, width, lengths[rows], virgins,
+                                         unloading, exit_shear)
         cells = 0
         for n, k in enumerate(rows):
-            virgin = self._virgin(terrain.soil(lowest[n, 0], lowest[n, 1]))
             cells += terrain.record_pass(lowest[n], geo.frame[n, :, 2], float(headings[n]), width, float(lengths[k]),
-                                         virgin, unloading, exit_shear[n])
+                                         virgins[n], unloading, exit_shear[n])
         return cells
 
     def _exit_shear(self, geo, state, terrain):

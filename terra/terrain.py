@@ -45,9 +45,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from terra._checks import check_scalar
+from terra._checks import check_range, check_scalar
 from terra.cell_reading import CellStencil, cell_stencil, read_cells
 from terra.multipass import RepetitiveLoading, rut_depth
+from terra.rut_footprint import rut_footprints, wheels_share_cells
 from terra.surfaces import CosineBump, FlatSurface, SlopeSurface, surface_normal  # noqa: F401  (re-exported)
 
 
@@ -398,25 +399,77 @@ class DeformableTerrain:
         self._deepen(i, j, dz, d_lat[under], ex, ey, width, (window, under))
         return int(np.count_nonzero(dz > 0.0))
 
+    def record_passes(self, points, normals, headings, width, lengths_behind, virgins, unloading=None,
+                      shears=None) -> int:
+        """:meth:`record_pass` of k wheels (``points``, ``normals`` (k, 3), ``headings``, ``lengths_behind`` (k,), k
+        ``virgins``, ``shears`` (k, 2) or None) in one pass (:func:`terra.rut_footprint.rut_footprints`), or wheel by
+        wheel where two share a cell (rut or berm): the terrain of k record_pass calls in order, bit for bit."""
+        P, n = np.asarray(points, dtype=float).reshape(-1, 3), np.asarray(normals, dtype=float).reshape(-1, 3)
+        headings = np.asarray(headings, dtype=float)
+        check_range("contact normal n_z", n[:, 2], 0.0, lo_open=True)
+        check_scalar("width", width, 0.0, lo_open=True, unit="m")
+        lengths = check_range("length_behind", lengths_behind, 0.0, unit="m").reshape(-1)
+        fp = rut_footprints((self.x_0, self.y_0), self.cell_size, (self.n_x, self.n_y), P, headings, width, lengths)
+        w, i, j = fp.wheel, fp.i, fp.j
+        if not len(w):
+            return 0
+        bi, bj, b_in = self._berm_cells(i, j, fp.d_lat, fp.e_x[w], fp.e_y[w], width)
+        ok = b_in & ~fp.contains(w, bi, bj)
+        if len(P) > 1 and wheels_share_cells(np.concatenate([w, w[ok]]), np.concatenate([i, bi[ok]]),
+                                             np.concatenate([j, bj[ok]])):
+            return sum(self.record_pass(P[k], n[k], float(headings[k]), width, float(lengths[k]), virgins[k],
+                                        unloading, None if shears is None else shears[k]) for k in range(len(P)))
+        p_x, p_y, p_z, n_x, n_y, n_z = (a[w] for a in (*P.T, *n.T))
+        # depth below the original surface of the contact plane through the lowest rim point
+        depth = self.surface.height(fp.x, fp.y) - (p_z - (n_x * (fp.x - p_x) + n_y * (fp.y - p_y)) / n_z)
+        z_s_old = self.layer_thickness - self.thickness[i, j]
+        deeper = depth > self.z_u[i, j]
+        z_u = np.where(deeper, depth, self.z_u[i, j])
+        # each wheel's virgin curve on its own cells
+        ends = np.searchsorted(w, np.arange(len(P) + 1))
+        p_virgin = np.concatenate([virgins[k](np.maximum(depth[ends[k]:ends[k + 1]], 0.0)) for k in range(len(P))
+                                   if ends[k + 1] > ends[k]])
+        p_u = np.where(deeper, p_virgin, self.p_u[i, j])
+        law = self.repetitive_loading if unloading is None else unloading
+        k_u = np.where(deeper, law.unloading_stiffness(z_u), self.k_u[i, j])
+        # Wong's unloading line: rut z_s = z_u - p_u / k_u
+        z_s_new = rut_depth(z_u, p_u, k_u)
+        dz = np.maximum(z_s_new - z_s_old, 0.0)
+        self.z_u[i, j], self.p_u[i, j], self.k_u[i, j] = z_u, p_u, k_u
+        if shears is not None:
+            shears = np.asarray(shears, dtype=float)
+            self.shear_x[i, j], self.shear_y[i, j] = shears[w, 0], shears[w, 1]
+        self._lower(i, j, dz, bi, bj, ok)
+        return int(np.count_nonzero(dz > 0.0))
+
+    def _berm_cells(self, i, j, d_lat, ex, ey, width):
+        """The berm cells (bi, bj) of cells (i, j) at d_lat from the mid-plane of a wheel heading (ex, ey), and
+        whether they lie on the grid."""
+        # berm cells just outside the wheel's side edges, on the side of each cell
+        side = np.where(d_lat >= 0.0, 1.0, -1.0)
+        offset = side * 0.5 * width + side * self.cell_size - d_lat
+        bx = self.x_0 + (i + 0.5) * self.cell_size + offset * (-ey)
+        by = self.y_0 + (j + 0.5) * self.cell_size + offset * ex
+        return self._cell_index(bx, by)
+
     def _deepen(self, i, j, dz, d_lat, ex, ey, width, footprint) -> None:
         """Lower cells (i, j) by dz, conserving mass (compaction plus berm transfer); footprint = (window, mask)."""
+        bi, bj, b_in = self._berm_cells(i, j, d_lat, ex, ey, width)
+        (wi, wj), mask = footprint
+        li, lj = bi - wi.start, bj - wj.start
+        in_window = (li >= 0) & (li < mask.shape[0]) & (lj >= 0) & (lj < mask.shape[1])
+        in_footprint = in_window & mask[np.clip(li, 0, mask.shape[0] - 1), np.clip(lj, 0, mask.shape[1] - 1)]
+        self._lower(i, j, dz, bi, bj, b_in & ~in_footprint)
+
+    def _lower(self, i, j, dz, bi, bj, ok) -> None:
+        """Lower cells (i, j) by dz, conserving mass: compaction, plus the berm share moved to the cells (bi, bj)
+        where ``ok`` (on the grid, outside the wheel's footprint)."""
         t_old = self.thickness[i, j]
         if np.any(t_old - dz <= 0.0):
             raise ValueError(f"rut depth {float(np.max(self.layer_thickness - t_old + dz)):g} m is outside the "
                              f"allowed range [0, {self.layer_thickness:g}) m (deformable layer thickness H)")
         mass = self.rho[i, j] * t_old
         moved = self.berm_fraction * dz * self.rho[i, j]           # per unit area, kg/m^2
-        # berm cells just outside the wheel's side edges, on the side of each cell
-        side = np.where(d_lat >= 0.0, 1.0, -1.0)
-        offset = side * 0.5 * width + side * self.cell_size - d_lat
-        bx = self.x_0 + (i + 0.5) * self.cell_size + offset * (-ey)
-        by = self.y_0 + (j + 0.5) * self.cell_size + offset * ex
-        bi, bj, b_in = self._cell_index(bx, by)
-        (wi, wj), mask = footprint
-        li, lj = bi - wi.start, bj - wj.start
-        in_window = (li >= 0) & (li < mask.shape[0]) & (lj >= 0) & (lj < mask.shape[1])
-        in_footprint = in_window & mask[np.clip(li, 0, mask.shape[0] - 1), np.clip(lj, 0, mask.shape[1] - 1)]
-        ok = b_in & ~in_footprint
         moved = np.where(ok, moved, 0.0)
         # conservation: the column keeps the mass it does not push away; thickness drops by dz
         self.thickness[i, j] = t_old - dz
