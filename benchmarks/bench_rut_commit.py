@@ -58,8 +58,8 @@ def main(argv=None):
             best[batched] = min(best[batched], commit(batched)[1])
     same = all(np.array_equal(getattr(commit(True)[0], f), getattr(commit(False)[0], f)) for f in FIELDS)
     print(f"20 commits of six ruts: record_passes {1e3 * best[True]:.2f} ms CPU, six record_pass calls "
-          f"{1e3 * best[False]:.2f} ms CPU (best of {args.repeats}); ratio before / now {best[False] / best[True]:.2f}; "
-          f"same terrain bit for bit: {same}")
+          f"{1e3 * best[False]:.2f} ms CPU (best of {args.repeats}); ratio before / now "
+          f"{best[False] / best[True]:.2f}; same terrain bit for bit: {same}")
 
 
 if __name__ == "__main__":

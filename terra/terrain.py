@@ -404,11 +404,14 @@ class DeformableTerrain:
         """:meth:`record_pass` of k wheels (``points``, ``normals`` (k, 3), ``headings``, ``lengths_behind`` (k,), k
         ``virgins``, ``shears`` (k, 2) or None) in one pass (:func:`terra.rut_footprint.rut_footprints`), or wheel by
         wheel where two share a cell (rut or berm): the terrain of k record_pass calls in order, bit for bit."""
-        P, n = np.asarray(points, dtype=float).reshape(-1, 3), np.asarray(normals, dtype=float).reshape(-1, 3)
-        headings = np.asarray(headings, dtype=float)
-        check_range("contact normal n_z", n[:, 2], 0.0, lo_open=True)
+        P, N = np.asarray(points, dtype=float).reshape(-1, 3), np.asarray(normals, dtype=float).reshape(-1, 3)
+        headings, lengths = np.asarray(headings, dtype=float), np.asarray(lengths_behind, dtype=float).reshape(-1)
+        if {len(N), len(headings), len(lengths), len(virgins)} != {len(P)}:
+            raise ValueError(f"record_passes: {len(P)} points, {len(N)} normals, {len(headings)} headings, "
+                             f"{len(lengths)} lengths_behind and {len(virgins)} virgin laws (one of each per wheel)")
+        check_range("contact normal n_z", N[:, 2], 0.0, lo_open=True)
         check_scalar("width", width, 0.0, lo_open=True, unit="m")
-        lengths = check_range("length_behind", lengths_behind, 0.0, unit="m").reshape(-1)
+        check_range("length_behind", lengths, 0.0, unit="m")
         fp = rut_footprints((self.x_0, self.y_0), self.cell_size, (self.n_x, self.n_y), P, headings, width, lengths)
         w, i, j = fp.wheel, fp.i, fp.j
         if not len(w):
@@ -417,11 +420,11 @@ class DeformableTerrain:
         ok = b_in & ~fp.contains(w, bi, bj)
         if len(P) > 1 and wheels_share_cells(np.concatenate([w, w[ok]]), np.concatenate([i, bi[ok]]),
                                              np.concatenate([j, bj[ok]])):
-            return sum(self.record_pass(P[k], n[k], float(headings[k]), width, float(lengths[k]), virgins[k],
+            return sum(self.record_pass(P[k], N[k], float(headings[k]), width, float(lengths[k]), virgins[k],
                                         unloading, None if shears is None else shears[k]) for k in range(len(P)))
-        p_x, p_y, p_z, n_x, n_y, n_z = (a[w] for a in (*P.T, *n.T))
+        px, py, pz, nx, ny, nz = (a[w] for a in (*P.T, *N.T))      # per cell: its wheel's point and normal
         # depth below the original surface of the contact plane through the lowest rim point
-        depth = self.surface.height(fp.x, fp.y) - (p_z - (n_x * (fp.x - p_x) + n_y * (fp.y - p_y)) / n_z)
+        depth = self.surface.height(fp.x, fp.y) - (pz - (nx * (fp.x - px) + ny * (fp.y - py)) / nz)
         z_s_old = self.layer_thickness - self.thickness[i, j]
         deeper = depth > self.z_u[i, j]
         z_u = np.where(deeper, depth, self.z_u[i, j])
@@ -437,14 +440,12 @@ class DeformableTerrain:
         dz = np.maximum(z_s_new - z_s_old, 0.0)
         self.z_u[i, j], self.p_u[i, j], self.k_u[i, j] = z_u, p_u, k_u
         if shears is not None:
-            shears = np.asarray(shears, dtype=float)
-            self.shear_x[i, j], self.shear_y[i, j] = shears[w, 0], shears[w, 1]
+            self.shear_x[i, j], self.shear_y[i, j] = np.asarray(shears, dtype=float)[w].T
         self._lower(i, j, dz, bi, bj, ok)
         return int(np.count_nonzero(dz > 0.0))
 
     def _berm_cells(self, i, j, d_lat, ex, ey, width):
-        """The berm cells (bi, bj) of cells (i, j) at d_lat from the mid-plane of a wheel heading (ex, ey), and
-        whether they lie on the grid."""
+        """Berm cells (bi, bj) of cells (i, j) at d_lat from a wheel's mid-plane, heading (ex, ey); on the grid?"""
         # berm cells just outside the wheel's side edges, on the side of each cell
         side = np.where(d_lat >= 0.0, 1.0, -1.0)
         offset = side * 0.5 * width + side * self.cell_size - d_lat
@@ -462,8 +463,7 @@ class DeformableTerrain:
         self._lower(i, j, dz, bi, bj, b_in & ~in_footprint)
 
     def _lower(self, i, j, dz, bi, bj, ok) -> None:
-        """Lower cells (i, j) by dz, conserving mass: compaction, plus the berm share moved to the cells (bi, bj)
-        where ``ok`` (on the grid, outside the wheel's footprint)."""
+        """Lower cells (i, j) by dz, conserving mass: compaction, and the berm share moved to (bi, bj) where ok."""
         t_old = self.thickness[i, j]
         if np.any(t_old - dz <= 0.0):
             raise ValueError(f"rut depth {float(np.max(self.layer_thickness - t_old + dz)):g} m is outside the "

@@ -145,4 +145,6 @@ def test_bad_input_to_the_batched_commit_is_named_before_any_cell_changes():
         t.record_passes(good, [[0, 0, 1]] * 2, [0.0, 0.0], WHEEL.width, [0.2, -0.1], [virgin] * 2)
     with pytest.raises(ValueError, match="n_z"):
         t.record_passes(good, [[0, 0, 1], [1, 0, 0]], [0.0, 0.0], WHEEL.width, [0.2, 0.2], [virgin] * 2)
+    with pytest.raises(ValueError, match="2 points, 2 normals, 2 headings, 1 lengths_behind"):
+        t.record_passes(good, [[0, 0, 1]] * 2, [0.0, 0.0], WHEEL.width, [0.2], [virgin] * 2)
     assert np.array_equal(t.thickness, before[0]) and np.array_equal(t.z_u, before[1])
