@@ -384,20 +384,26 @@ class DeformableTerrain:
         Xu, Yu = X[under], Y[under]
         # depth below the original surface of the contact plane through the lowest rim point
         depth = self.surface.height(Xu, Yu) - (pz - (nx * (Xu - px) + ny * (Yu - py)) / nz)
-        z_s_old = self.layer_thickness - self.thickness[i, j]
-        deeper = depth > self.z_u[i, j]
-        z_u = np.where(deeper, depth, self.z_u[i, j])
-        p_u = np.where(deeper, virgin(np.maximum(depth, 0.0)), self.p_u[i, j])
-        law = self.repetitive_loading if unloading is None else unloading
-        k_u = np.where(deeper, law.unloading_stiffness(z_u), self.k_u[i, j])
-        # Wong's unloading line: rut z_s = z_u - p_u / k_u
-        z_s_new = rut_depth(z_u, p_u, k_u)
-        dz = np.maximum(z_s_new - z_s_old, 0.0)
-        self.z_u[i, j], self.p_u[i, j], self.k_u[i, j] = z_u, p_u, k_u
+        dz = self._load_cells(i, j, depth, virgin(np.maximum(depth, 0.0)), unloading)
         if shear is not None:
             self.shear_x[i, j], self.shear_y[i, j] = float(shear[0]), float(shear[1])
         self._deepen(i, j, dz, d_lat[under], ex, ey, width, (window, under))
         return int(np.count_nonzero(dz > 0.0))
+
+    def _load_cells(self, i, j, depth, p_virgin, unloading):
+        """Cells (i, j) loaded to ``depth`` [m] by a pass (``p_virgin`` [Pa] the virgin curve at that depth): those
+        loaded beyond z_u take (depth, p_virgin) and the unloading stiffness of ``unloading`` (None: the terrain's);
+        returns how much deeper each rut became [m] (the soil lowered by the caller)."""
+        z_s_old = self.layer_thickness - self.thickness[i, j]
+        deeper = depth > self.z_u[i, j]
+        z_u = np.where(deeper, depth, self.z_u[i, j])
+        p_u = np.where(deeper, p_virgin, self.p_u[i, j])
+        law = self.repetitive_loading if unloading is None else unloading
+        k_u = np.where(deeper, law.unloading_stiffness(z_u), self.k_u[i, j])
+        # Wong's unloading line: rut z_s = z_u - p_u / k_u
+        z_s_new = rut_depth(z_u, p_u, k_u)
+        self.z_u[i, j], self.p_u[i, j], self.k_u[i, j] = z_u, p_u, k_u
+        return np.maximum(z_s_new - z_s_old, 0.0)
 
     def record_passes(self, points, normals, headings, width, lengths_behind, virgins, unloading=None,
                       shears=None) -> int:
@@ -425,20 +431,11 @@ class DeformableTerrain:
         px, py, pz, nx, ny, nz = (a[w] for a in (*P.T, *N.T))      # per cell: its wheel's point and normal
         # depth below the original surface of the contact plane through the lowest rim point
         depth = self.surface.height(fp.x, fp.y) - (pz - (nx * (fp.x - px) + ny * (fp.y - py)) / nz)
-        z_s_old = self.layer_thickness - self.thickness[i, j]
-        deeper = depth > self.z_u[i, j]
-        z_u = np.where(deeper, depth, self.z_u[i, j])
         # each wheel's virgin curve on its own cells
         ends = np.searchsorted(w, np.arange(len(P) + 1))
         p_virgin = np.concatenate([virgins[k](np.maximum(depth[ends[k]:ends[k + 1]], 0.0)) for k in range(len(P))
                                    if ends[k + 1] > ends[k]])
-        p_u = np.where(deeper, p_virgin, self.p_u[i, j])
-        law = self.repetitive_loading if unloading is None else unloading
-        k_u = np.where(deeper, law.unloading_stiffness(z_u), self.k_u[i, j])
-        # Wong's unloading line: rut z_s = z_u - p_u / k_u
-        z_s_new = rut_depth(z_u, p_u, k_u)
-        dz = np.maximum(z_s_new - z_s_old, 0.0)
-        self.z_u[i, j], self.p_u[i, j], self.k_u[i, j] = z_u, p_u, k_u
+        dz = self._load_cells(i, j, depth, p_virgin, unloading)
         if shears is not None:
             self.shear_x[i, j], self.shear_y[i, j] = np.asarray(shears, dtype=float)[w].T
         self._lower(i, j, dz, bi, bj, ok)
