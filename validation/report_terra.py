@@ -6,17 +6,16 @@ it shows is missing (an import error of the module, or NotImplementedError).
 
 Symbols
 -------
-=========  ==============  ================================================  =========
+=========  ==============  ================================================  ==========
 symbol     Python name     meaning                                           SI unit
-=========  ==============  ================================================  =========
-theta_1    ``theta_1``     entry angle                                       rad
-s          ``slip``        signed slip                                       -
-F_z        ``F_z``         normal force, Eq. (15)                            N
-F          ``F``           tractive effort, Eq. (14)                         N
-R          ``R``           compaction resistance, Eq. (2)                    N
-M          ``M``           torque, Eq. (17)                                  N m
-p_dyn      ``p_dyn``       dynamic soil pressure, Eqs. (21)-(22)             Pa
-=========  ==============  ================================================  =========
+=========  ==============  ================================================  ==========
+z_0        ``z_0``         static sinkage of the wheel                       m
+r, b       ``r, b``        wheel radius, width                               m
+k_eq       ``k_eq``        equivalent modulus k_c / b + k_phi, Eq. (1)       N/m^(n+2)
+n          ``n``           sinkage exponent                                  -
+theta_1    ``theta_1``     entry angle, cos(theta_1) = 1 - z_0 / r           rad
+F          ``F``           vertical force of the statically pressed wheel    N
+=========  ==============  ================================================  ==========
 """
 from __future__ import annotations
 
