@@ -1,5 +1,6 @@
 r"""The cells a wheel's rut covers on a regular grid, for k wheels at once: the footprint of
-:meth:`terra.terrain.DeformableTerrain.record_pass` (the geometry only, no soil state).
+:meth:`terra.terrain.DeformableTerrain.record_passes` (and of ``record_pass``, its one-wheel case; the geometry
+only, no soil state).
 
 A wheel whose lowest rim point is p = (p_x, p_y), heading the horizontal direction e = (cos psi, sin psi), presses
 the cells whose centre c lies between 1.5 cell sizes and l behind p along e and within b/2 of its mid-plane:
@@ -9,7 +10,7 @@ the cells whose centre c lies between 1.5 cell sizes and l behind p along e and 
 
 Each wheel's cells are searched in its window (the grid within l + b + 2 Delta of p); the k windows are padded to
 one array, so that the k footprints are one pass. The cells come out wheel by wheel, each wheel's in the row-major
-order of its window: the order :meth:`~terra.terrain.DeformableTerrain.record_pass` visits them.
+order of its window (the order of k one-wheel passes).
 
 Symbol table
 ------------
@@ -115,7 +116,7 @@ def rut_footprints(origin, cell_size: float, shape, points, headings, width: flo
     e_x = np.array([math.cos(a) for a in headings])
     e_y = np.array([math.sin(a) for a in headings])
     half = lengths_behind + width + 2 * h
-    # each wheel's window: the grid within `half` of its point (DeformableTerrain._window)
+    # each wheel's window: the grid within `half` of its point
     i0 = np.maximum(np.trunc((p_x - half - x_0) / h).astype(int), 0)
     i1 = np.minimum(np.trunc((p_x + half - x_0) / h).astype(int) + 2, n_x)
     j0 = np.maximum(np.trunc((p_y - half - y_0) / h).astype(int), 0)

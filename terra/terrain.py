@@ -40,7 +40,6 @@ f        ``berm_fraction``  fraction of a rut's volume pushed into side berms   
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -250,18 +249,6 @@ class DeformableTerrain:
         """(x, y) of the cells listed in ``cells`` (shape (k, 2) of indices), m."""
         return (self.x_0 + (cells[:, 0] + 0.5) * self.cell_size, self.y_0 + (cells[:, 1] + 0.5) * self.cell_size)
 
-    def _window(self, x, y, half):
-        """Cell centres (X, Y) of the part of the grid within ``half`` of (x, y), and its slices."""
-        i0 = max(int((x - half - self.x_0) / self.cell_size), 0)
-        i1 = min(int((x + half - self.x_0) / self.cell_size) + 2, self.n_x)
-        j0 = max(int((y - half - self.y_0) / self.cell_size), 0)
-        j1 = min(int((y + half - self.y_0) / self.cell_size) + 2, self.n_y)
-        i1, j1 = max(i1, i0), max(j1, j0)
-        xs = self.x_0 + (np.arange(i0, i1) + 0.5) * self.cell_size
-        ys = self.y_0 + (np.arange(j0, j1) + 0.5) * self.cell_size
-        X, Y = np.meshgrid(xs, ys, indexing="ij")
-        return X, Y, (slice(i0, i1), slice(j0, j1))
-
     def _stencil(self, x, y) -> CellStencil:
         """The :class:`terra.cell_reading.CellStencil` of the reading at (x, y) (the nine nearest cells and their
         quadratic B-spline weights). It depends on (x, y) and the grid alone (fixed at construction), so the last
@@ -367,28 +354,10 @@ class DeformableTerrain:
         int
             Number of cells whose rut deepened.
         """
-        px, py, pz = (float(v) for v in point)
-        nx, ny, nz = (float(v) for v in normal)
-        check_scalar("contact normal n_z", nz, 0.0, lo_open=True)
-        check_scalar("width", width, 0.0, lo_open=True, unit="m")
-        check_scalar("length_behind", length_behind, 0.0, unit="m")
-        ex, ey = math.cos(heading), math.sin(heading)
-        X, Y, window = self._window(px, py, length_behind + width + 2 * self.cell_size)
-        d_long = (X - px) * ex + (Y - py) * ey
-        d_lat = -(X - px) * ey + (Y - py) * ex
-        under = (d_long <= -1.5 * self.cell_size) & (d_long >= -length_behind) & (np.abs(d_lat) <= 0.5 * width)
-        if not np.any(under):
-            return 0
-        loc = np.argwhere(under)
-        i, j = loc[:, 0] + window[0].start, loc[:, 1] + window[1].start
-        Xu, Yu = X[under], Y[under]
-        # depth below the original surface of the contact plane through the lowest rim point
-        depth = self.surface.height(Xu, Yu) - (pz - (nx * (Xu - px) + ny * (Yu - py)) / nz)
-        dz = self._load_cells(i, j, depth, virgin(np.maximum(depth, 0.0)), unloading)
-        if shear is not None:
-            self.shear_x[i, j], self.shear_y[i, j] = float(shear[0]), float(shear[1])
-        self._deepen(i, j, dz, d_lat[under], ex, ey, width, (window, under))
-        return int(np.count_nonzero(dz > 0.0))
+        # the one-wheel case of record_passes (one footprint and one unloading rule for both)
+        return self.record_passes(np.reshape(np.asarray(point, dtype=float), (1, 3)),
+                                  np.reshape(np.asarray(normal, dtype=float), (1, 3)), [heading], width,
+                                  [length_behind], [virgin], unloading, None if shear is None else [shear])
 
     def _load_cells(self, i, j, depth, p_virgin, unloading):
         """Cells (i, j) loaded to ``depth`` [m] by a pass (``p_virgin`` [Pa] the virgin curve at that depth): those
@@ -449,15 +418,6 @@ class DeformableTerrain:
         bx = self.x_0 + (i + 0.5) * self.cell_size + offset * (-ey)
         by = self.y_0 + (j + 0.5) * self.cell_size + offset * ex
         return self._cell_index(bx, by)
-
-    def _deepen(self, i, j, dz, d_lat, ex, ey, width, footprint) -> None:
-        """Lower cells (i, j) by dz, conserving mass (compaction plus berm transfer); footprint = (window, mask)."""
-        bi, bj, b_in = self._berm_cells(i, j, d_lat, ex, ey, width)
-        (wi, wj), mask = footprint
-        li, lj = bi - wi.start, bj - wj.start
-        in_window = (li >= 0) & (li < mask.shape[0]) & (lj >= 0) & (lj < mask.shape[1])
-        in_footprint = in_window & mask[np.clip(li, 0, mask.shape[0] - 1), np.clip(lj, 0, mask.shape[1] - 1)]
-        self._lower(i, j, dz, bi, bj, b_in & ~in_footprint)
 
     def _lower(self, i, j, dz, bi, bj, ok) -> None:
         """Lower cells (i, j) by dz, conserving mass: compaction, and the berm share moved to (bi, bj) where ok."""
