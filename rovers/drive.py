@@ -168,11 +168,7 @@ def drive_torque(params: DriveParameters, omega_ref, omega, x_i):
     >>> float(drive_torque(MER_DRIVE, 5.0, 0.0, 0.0))
     30.0
     """
-    # PI speed law: T = K_p e + K_I x_I, e = omega_ref - omega
-    e = np.asarray(omega_ref, dtype=float) - omega
-    torque = params.k_p * e + params.k_i * np.asarray(x_i, dtype=float)
-    # motor saturation |T| <= T_max
-    return np.clip(torque, -params.max_torque, params.max_torque)
+    return _pi_speed_loop(params, omega_ref, omega, x_i)[0]
 
 
 def integrator_rate(params: DriveParameters, omega_ref, omega, x_i):
@@ -190,11 +186,20 @@ def integrator_rate(params: DriveParameters, omega_ref, omega, x_i):
     >>> float(integrator_rate(MER_DRIVE, 5.0, 0.0, 0.0))  # saturated, error would wind up further
     0.0
     """
+    return _pi_speed_loop(params, omega_ref, omega, x_i)[1]
+
+
+def _pi_speed_loop(params: DriveParameters, omega_ref, omega, x_i):
+    """(:func:`drive_torque`, :func:`integrator_rate`): the PI speed loop's torque T [N m] and integrator rate
+    [rad/s], their common terms once."""
+    # PI speed law: T = K_p e + K_I x_I, e = omega_ref - omega
     e = np.asarray(omega_ref, dtype=float) - omega
     unsaturated = params.k_p * e + params.k_i * np.asarray(x_i, dtype=float)
     # conditional integration (Astrom & Hagglund 2006): freeze x_I while saturated and pushing outwards
     winding = (np.abs(unsaturated) > params.max_torque) & (e * unsaturated > 0.0)
-    return np.where(winding, 0.0, e)
+    # motor saturation |T| <= T_max (np.clip's operations without its argument checks)
+    torque = np.minimum(np.maximum(unsaturated, -params.max_torque), params.max_torque)
+    return torque, np.where(winding, 0.0, e)
 
 
 @dataclass(frozen=True)
@@ -263,12 +268,4 @@ def command_torques(params: DriveParameters, mode: str, commanded, omega, x_i, v
         torque = np.clip(commanded, -params.max_torque, params.max_torque)
         return torque, np.zeros(np.shape(torque))
     omega_ref = reference_speed(params, commanded, v, radius)
-    # drive_torque and integrator_rate with their common terms once (the same operations, the same numbers):
-    # PI speed law: T = K_p e + K_I x_I, e = omega_ref - omega
-    e = omega_ref - omega
-    unsaturated = params.k_p * e + params.k_i * np.asarray(x_i, dtype=float)
-    # conditional integration (Astrom & Hagglund 2006): freeze x_I while saturated and pushing outwards
-    winding = (np.abs(unsaturated) > params.max_torque) & (e * unsaturated > 0.0)
-    # motor saturation |T| <= T_max (np.clip's own operations without its argument checks)
-    torque = np.minimum(np.maximum(unsaturated, -params.max_torque), params.max_torque)
-    return torque, np.where(winding, 0.0, e)
+    return _pi_speed_loop(params, omega_ref, omega, x_i)
