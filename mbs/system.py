@@ -384,14 +384,15 @@ class System:
 
     def qdot(self, q, u, R=None) -> np.ndarray:
         """dq/dt from the speeds: x' = R v, quaternion kinematics with normalisation, q_joint' = u_joint."""
-        if not self.floating:
-            return np.asarray(u, dtype=float)[: self.n_qj]
-        if R is None:
+        if self.floating and R is None:
             R = rotation_matrix(q[3:7])
-        return np.concatenate((R @ u[0:3], quaternion_rate(q[3:7], u[3:6]), u[6:]))
+        out = np.empty(self.n_q)
+        self._qdot_into(out, q, np.asarray(u, dtype=float), R)
+        return out
 
     def _qdot_into(self, out, q, u, R):
-        """:meth:`qdot` written into ``out`` (n_q,) (the right-hand side's state derivative, without a copy)."""
+        """:meth:`qdot` written into ``out`` (n_q,) (the right-hand side's state derivative, without a copy); ``R``
+        the root's rotation (floating base)."""
         if not self.floating:
             out[:] = u[: self.n_qj]
             return
