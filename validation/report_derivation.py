@@ -8,10 +8,12 @@ from __future__ import annotations
 import numpy as np
 
 from validation import html as H
-from validation.report_rovers import G_MARS
 from validation.report_terra import need_module
 
-__all__ = ["derivation_summary", "derivation_section"]
+__all__ = ["ROVERS", "derivation_summary", "derivation_section"]
+
+#: the shipped rovers the section derives (rovers/data/<name>.toml)
+ROVERS = ("mer", "rcle", "scarecrow")
 
 
 def derivation_summary(name: str, system, q):
@@ -80,9 +82,10 @@ def derivation_summary(name: str, system, q):
 
 
 def derivation_section(ctx: dict):
-    """Summary of the symbolic derivation of both rovers (mbs): sizes, operation counts, timings, checks.
+    """Summary of the symbolic derivation of the shipped rovers (mbs): sizes, operation counts, timings, checks.
 
-    Each rover's figures come from :func:`derivation_summary`; both rovers are derived afresh (2-3 s).
+    Each rover's figures come from :func:`derivation_summary`; each of :data:`ROVERS` is derived afresh (2-3 s
+    each), under its description's default gravity (M(q) does not depend on it).
 
     Parameters
     ----------
@@ -94,23 +97,23 @@ def derivation_section(ctx: dict):
     parts : list of str
         HTML fragments (paragraph, table, the ``rovermob derive --summary`` text of each rover).
     data : dict
-        ``{"mer": {...}, "rcle": {...}}``, the ``data`` of :func:`derivation_summary`.
+        ``{"mer": {...}, "rcle": {...}, "scarecrow": {...}}``, the ``data`` of :func:`derivation_summary`.
 
     Examples
     --------
     >>> parts, data = derivation_section({})
-    >>> [(data[n]["n_u"], data[n]["prescribed"]) for n in ("mer", "rcle")]  # 15 DOF; 4 and 6 steering joints
-    [(15, 4), (15, 6)]
+    >>> [(n, data[n]["n_u"], data[n]["prescribed"]) for n in ROVERS]  # 15 DOF; 4, 6 and 4 steering joints
+    [('mer', 15, 4), ('rcle', 15, 6), ('scarecrow', 15, 4)]
     >>> all(d["mass_matrix_asymmetry"] < 1e-12 and d["mass_matrix_min_eig"] > 0.0 for d in data.values())
     True
     >>> sum(p.startswith("<pre>model ") for p in parts)  # the rovermob derive --summary text of each rover
-    2
+    3
     """
     need_module("mbs.derivation")
     rm = need_module("rovers.rover_models")
     rows, out, texts = [], {}, []
-    for name in ("mer", "rcle"):
-        rover = rm.load_rover(name, (0.0, 0.0, -G_MARS))
+    for name in ROVERS:
+        rover = rm.load_rover(name)
         q, _ = rover.rest_state()
         row, out[name], text = derivation_summary(name, rover.system, q)
         rows.append(row)
@@ -118,7 +121,9 @@ def derivation_section(ctx: dict):
             texts.append(text)
     parts = [H.paragraph("Kane's method (mbs) derives each rover's equations symbolically and generates numeric code "
                          "with common-subexpression elimination (rovermob derive ROVER --summary; the full "
-                         "equations: rovermob derive ROVER --latex FILE). Mass matrix checked at the rest pose."),
+                         "equations: rovermob derive ROVER --latex FILE). Mass matrix checked at the rest pose. MER "
+                         "and Scarecrow are the same rocker-bogie tree with other geometry and masses (kept as "
+                         "symbols), hence the same operation counts."),
              H.table(["rover", "bodies", "n_q", "n_u (DOF)", "prescribed joints", "operations before CSE",
                       "operations after CSE", "derivation [s]", "code generation [s]",
                       "mass-matrix asymmetry (rest pose)", "smallest mass-matrix eigenvalue"], rows,

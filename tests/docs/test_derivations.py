@@ -15,6 +15,7 @@ CASES = {
     "planar_rocker_bogie.md": ["planar_rocker_bogie", "--full"],
     "mer.md": ["mer"],
     "rcle.md": ["rcle"],
+    "scarecrow.md": ["scarecrow"],
 }
 
 
