@@ -122,8 +122,8 @@ def derivation_section(ctx: dict):
     parts = [H.paragraph("Kane's method (mbs) derives each rover's equations symbolically and generates numeric code "
                          "with common-subexpression elimination (rovermob derive ROVER --summary; the full "
                          "equations: rovermob derive ROVER --latex FILE). Mass matrix checked at the rest pose. MER "
-                         "and Scarecrow are the same rocker-bogie tree with other numbers (geometry as constants, masses as "
-                         "symbols), hence the same operation counts."),
+                         "and Scarecrow are the same rocker-bogie tree with other numbers (geometry as constants, "
+                         "masses as symbols), hence the same operation counts."),
              H.table(["rover", "bodies", "n_q", "n_u (DOF)", "prescribed joints", "operations before CSE",
                       "operations after CSE", "derivation [s]", "code generation [s]",
                       "mass-matrix asymmetry (rest pose)", "smallest mass-matrix eigenvalue"], rows,
