@@ -77,7 +77,7 @@ from terra.quadrature import KinkedLaw
 from terra.rheology import RheologicalSoil, element_response, fresh_state
 from terra.rheology_curves import quasi_static_curve as _quasi_static_curve, quasi_static_pressure  # noqa: F401
 from terra.rigid_contact import RigidGroundContact  # noqa: F401  (re-exported: one model per module)
-from terra.soft_soil_base import _SoftSoilBase, _SoilResult
+from terra.soft_soil_base import SoftSoilBase, SoilResult
 
 __all__ = ["WheelState", "ContactOutputs", "GroundContact", "StateLayout", "SoftSoilContact", "RheologicalContact",
            "RigidGroundContact", "regularised_slip"]
@@ -85,7 +85,7 @@ __all__ = ["WheelState", "ContactOutputs", "GroundContact", "StateLayout", "Soft
 _SHEAR_STATES = ("shear_x", "shear_y")
 
 
-class SoftSoilContact(_SoftSoilBase):
+class SoftSoilContact(SoftSoilBase):
     """Steady-state terra (Bekker, Wong–Reece, combined Janosi–Hanamoto shear) at the current sinkage and slip
     velocities, with the transient shear of :mod:`terra.transient_shear`.
 
@@ -152,7 +152,7 @@ class SoftSoilContact(_SoftSoilBase):
         return KinkedLaw(lambda zp: reloading_pressure(z_s + zp, z_u, p_u, k_u, virgin),
                          np.where(z_u > 0.0, z_u - z_s, 0.0))
 
-    def _soil_result(self, geo, states, terrain, exit_shear=False) -> _SoilResult:
+    def _soil_result(self, geo, states, terrain, exit_shear=False) -> SoilResult:
         return self._evaluate_soil(geo, states, terrain, self._make_law, exit_shear=exit_shear)
 
     def _forces(self, geo, states, terrain) -> ContactParts:
@@ -165,7 +165,7 @@ class SoftSoilContact(_SoftSoilBase):
         return self._parts(geo, res, np.where(contact, F_n, 0.0), np.where(contact, res.p_bottom, 0.0), None)
 
 
-class RheologicalContact(_SoftSoilBase):
+class RheologicalContact(SoftSoilBase):
     """terra with the rheological soil (Eqs. 18–24): the state p_dyn per wheel, a lumped element at the
     wheel's lowest point (plus the contact deflection of :mod:`terra.transient_shear`).
 
@@ -289,7 +289,7 @@ class RheologicalContact(_SoftSoilBase):
 
         return make_law
 
-    def _soil_result(self, geo, states, terrain, memory=None, p=None, exit_shear=False, entry=None) -> _SoilResult:
+    def _soil_result(self, geo, states, terrain, memory=None, p=None, exit_shear=False, entry=None) -> SoilResult:
         if memory is None:
             memory = self._memory(terrain, geo)
         if entry is None:

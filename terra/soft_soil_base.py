@@ -2,7 +2,7 @@ r"""The soft-soil evaluation both soft-soil contacts of :mod:`terra.interface` s
 side force for k wheels in one call, blended between the travelling branch and its mirror image, with the transient
 shear, and the commit of the ruts the wheels leave.
 
-:class:`_SoftSoilBase` is the base of :class:`terra.interface.SoftSoilContact` and
+:class:`SoftSoilBase` is the base of :class:`terra.interface.SoftSoilContact` and
 :class:`terra.interface.RheologicalContact`; a subclass supplies its pressure law (``make_law``), its states and its
 virgin loading curve. The contact frame, which side meets fresh soil (the travel weight w of
 :func:`terra.contact_frame.travel_weight`, F = w F_fwd + (1 - w) F_mirror) and the transient shear (the contact
@@ -44,11 +44,20 @@ from terra.protocol import ContactParts, GroundContact, WheelState
 from terra.terrain import DeformableTerrain, Terrain
 from terra.transient_shear import deflection_rate, relaxation_length, rim_speed_scale, transient_slip_ratio
 
+__all__ = ["SoftSoilBase", "SoilResult"]
+
 
 @dataclass(frozen=True)
-class _SoilResult:
+class SoilResult:
     """Blended soil forces of k wheels (arrays (k,)), the entry angle, the state rates of the deflection and the
-    shear displacement the contact leaves at its exit (world x, y; (k, 2))."""
+    shear displacement the contact leaves at its exit (world x, y; (k, 2)).
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> [f.name for f in dataclasses.fields(SoilResult)][:7]     # F_z, F_x, M, R, F_y [N, N m], p [Pa], rad
+    ['F_z', 'F_x', 'M', 'R', 'F_y', 'p_bottom', 'theta_1']
+    """
 
     F_z: np.ndarray
     F_x: np.ndarray
@@ -62,9 +71,23 @@ class _SoilResult:
     exit_shear: object
 
 
-class _SoftSoilBase(GroundContact):
+class SoftSoilBase(GroundContact):
     """Shared soft-soil evaluation: terra's Eqs. 14–17 with a pressure law per wheel, plus the side force, for all
-    wheels in one call of :func:`terra.batch_contact.soft_soil_forces`."""
+    wheels in one call of :func:`terra.batch_contact.soft_soil_forces`.
+
+    Examples
+    --------
+    The base of both soft-soil contacts; its settings are checked before anything is evaluated:
+
+    >>> import terra
+    >>> from terra.interface import RheologicalContact, SoftSoilContact
+    >>> issubclass(SoftSoilContact, SoftSoilBase), issubclass(RheologicalContact, SoftSoilBase)
+    (True, True)
+    >>> SoftSoilBase(terra.wheels.MER, None, speed_floor=0.0, exit_angle=0.0, transient_shear=False)
+    Traceback (most recent call last):
+    ...
+    ValueError: speed_floor = 0 m/s is outside the allowed range (0, inf)
+    """
 
     def __init__(self, wheel, lateral: LateralSoil | None, speed_floor: float, exit_angle: float,
                  transient_shear: bool):
@@ -144,7 +167,7 @@ class _SoftSoilBase(GroundContact):
         return z, np.arccos(1.0 - z / self.radius)
 
     def _evaluate_soil(self, geo, states, terrain, make_law, memory=None, exit_shear=False,
-                       entry=None) -> _SoilResult:
+                       entry=None) -> SoilResult:
         """Eqs. 14-17 (and the side force) for all wheels, blended between the forward-travelling branch and its
         mirror image (weight w of :func:`terra.contact_frame.travel_weight`); make_law(sc, z, memory, slip, rows)
         -> p(z'); ``memory`` the terrain's :class:`terra.terrain.SoilMemory` at the contact points if known;
@@ -196,9 +219,9 @@ class _SoftSoilBase(GroundContact):
             # F = w F_fwd + (1 - w) F_mirror: continuous through rest and through a reversal of the travel
             F_z, F_x, M, R, F_y, p_bottom, j_x, j_y = (np.bincount(rows, share_w * a, minlength=k) for a in parts)
         exit_world = j_x[:, None] * e_x + j_y[:, None] * e_y if exit_shear else None
-        return _SoilResult(F_z, F_x, M, R, F_y, p_bottom, theta_1, memory.z_s, rates, exit_world)
+        return SoilResult(F_z, F_x, M, R, F_y, p_bottom, theta_1, memory.z_s, rates, exit_world)
 
-    def _parts(self, geo, res: _SoilResult, F_n, p_dyn, extra_rates) -> ContactParts:
+    def _parts(self, geo, res: SoilResult, F_n, p_dyn, extra_rates) -> ContactParts:
         """ContactParts of the soil result (the state rates in the order of ``state_layout``)."""
         k = len(F_n)
         rates = [r for r in (extra_rates, res.deflection_rate) if r is not None]
@@ -281,5 +304,5 @@ class _SoftSoilBase(GroundContact):
     def _virgin(self, soil):
         raise NotImplementedError
 
-    def _soil_result(self, geo, states, terrain, exit_shear=False) -> _SoilResult:
+    def _soil_result(self, geo, states, terrain, exit_shear=False) -> SoilResult:
         raise NotImplementedError
