@@ -19,7 +19,9 @@ Conservation rule
 Soil mass is conserved cell by cell: a rut deepening dz in a cell of area A either compacts the column
 (its mass rho t A stays, its thickness drops by dz, its density rises) or, for the berm fraction f of the swept
 volume, moves the mass f dz rho A in two equal parts to the cells just outside the two side edges of the wheel
-(raising them). If a berm cell lies outside the grid or under the same wheel, that mass stays in its column.
+(raising them). If a berm cell lies outside the grid, that mass stays in its column. A berm cell never lies under
+its own wheel: its centre is at least (1 - 1/sqrt 2) Delta farther from the mid-plane than b/2 (the footprint holds
+the cells whose centre is within b/2 of it).
 Hence :meth:`DeformableTerrain.total_mass` never changes, and cells no wheel touched keep their height.
 
 Symbol table
@@ -391,8 +393,8 @@ class DeformableTerrain:
         w, i, j = fp.wheel, fp.i, fp.j
         if not len(w):
             return 0
-        bi, bj, b_in = self._berm_cells(i, j, fp.d_lat, fp.e_x[w], fp.e_y[w], width)
-        ok = b_in & ~fp.contains(w, bi, bj)
+        # berm cells on the grid (never under their own wheel: tests/terra/test_record_passes.py)
+        bi, bj, ok = self._berm_cells(i, j, fp.d_lat, fp.e_x[w], fp.e_y[w], width)
         if len(P) > 1 and wheels_share_cells(np.concatenate([w, w[ok]]), np.concatenate([i, bi[ok]]),
                                              np.concatenate([j, bj[ok]])):
             return sum(self.record_pass(P[k], N[k], float(headings[k]), width, float(lengths[k]), virgins[k],

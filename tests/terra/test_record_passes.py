@@ -148,3 +148,25 @@ def test_bad_input_to_the_batched_commit_is_named_before_any_cell_changes():
     with pytest.raises(ValueError, match="2 points, 2 normals, 2 headings, 1 lengths_behind"):
         t.record_passes(good, [[0, 0, 1]] * 2, [0.0, 0.0], WHEEL.width, [0.2], [virgin] * 2)
     assert np.array_equal(t.thickness, before[0]) and np.array_equal(t.z_u, before[1])
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(cell=st.floats(0.005, 0.05), width=st.floats(0.1, 0.5), heading=st.floats(-np.pi, np.pi),
+       x=st.floats(-0.5, 0.5), y=st.floats(-0.5, 0.5), length=st.floats(0.2, 0.6))
+def test_a_berm_cell_never_lies_under_its_own_wheel(cell, width, heading, x, y, length):
+    """The rut commit moves the berm share of every rut cell to the cell (1 - 1/sqrt 2) Delta or more beyond the
+    wheel's side edge (terra.terrain's conservation rule), so never into the wheel's own footprint (the cells whose
+    centre is within b/2 of the mid-plane): record_passes needs no test for it."""
+    ground = DeformableTerrain(FlatSurface(0.0), SOIL, (-1.5, 1.5), (-1.5, 1.5), cell, RepetitiveLoading(2e7, 5e8),
+                               0.3, 1600.0, 0.3)
+    fp = rut_footprints((ground.x_0, ground.y_0), cell, (ground.n_x, ground.n_y), np.array([[x, y]]),
+                        np.array([heading]), width, np.array([length]))
+    bi, bj, on_grid = ground._berm_cells(fp.i, fp.j, fp.d_lat, fp.e_x[fp.wheel], fp.e_y[fp.wheel], width)
+    assert len(fp.i) and on_grid.any()
+    assert not np.any(fp.contains(fp.wheel, bi, bj) & on_grid)
+    # the berm cells' centres: beyond b/2 by at least (1 - 1/sqrt 2) Delta, on the side of their rut cell
+    bx, by = ground.x_0 + (bi + 0.5) * cell, ground.y_0 + (bj + 0.5) * cell
+    d_lat = -(bx - x) * fp.e_y[0] + (by - y) * fp.e_x[0]
+    margin = (np.abs(d_lat) - 0.5 * width)[on_grid]
+    assert margin.min() >= (1.0 - 2 ** -0.5) * cell - 1e-12
+    assert np.all(np.sign(d_lat[on_grid]) == np.where(fp.d_lat[on_grid] >= 0.0, 1.0, -1.0))
