@@ -142,7 +142,7 @@ def line(label, raw, result, wall, cpu):
     return (f"{label:34s} status {result.status:9s} sim {result.sim_time:5.2f} s  wall {wall:6.2f} s  CPU {cpu:6.2f} s"
             f"  real time x{result.sim_time / wall:6.2f} (CPU x{result.sim_time / cpu:6.2f})  nfev {raw.nfev:5d}  "
             f"n_rhs {raw.n_rhs:5d}  n_jac {getattr(raw, 'n_jac', '-'):>3}  {1e3 * cpu / max(raw.n_rhs, 1):.3f} ms CPU per RHS (all in)"
-            f"  distance {result.series['x'][-1]:.6f} m")
+            f"  distance {result.series['x'][-1]:.12f} m")
 
 
 def main(argv=None):
