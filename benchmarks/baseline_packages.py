@@ -28,10 +28,19 @@ ROOT = Path(__file__).resolve().parent.parent
 
 _IMPORT = re.compile(r"\b(from|import)\s+(" + "|".join(PACKAGES) + r")\b(?!\w)")
 _RESOURCE = re.compile(r"""resources\.files\(["'](""" + "|".join(PACKAGES) + r""")["']\)""")
+#: modules imported by name (``importlib.import_module(f"rovers.{name}")`` in older revisions)
+_BY_NAME = re.compile(r"""(import_module\(f?["'])(""" + "|".join(PACKAGES) + r""")\.""")
 
 
 def _rename(text: str) -> str:
-    """Absolute imports of the exported packages, and their package resources, under the baseline names."""
+    """Absolute imports of the exported packages, modules imported by name and their package resources, under the
+    baseline names.
+
+    >>> _rename("import terra"), _rename("from mbs.build import build_system")
+    ('import terra_baseline as terra', 'from mbs_baseline.build import build_system')
+    >>> _rename('importlib.import_module(f"rovers.{name}")')
+    'importlib.import_module(f"rovers_baseline.{name}")'
+    """
     def imported(match):
         keyword, package = match.group(1), match.group(2)
         if keyword == "import":   # `import terra` -> `import terra_baseline as terra` (attribute use unchanged)
@@ -41,6 +50,7 @@ def _rename(text: str) -> str:
     text = re.sub(r"\bimport\s+(" + "|".join(PACKAGES) + r")\.(\w+)", lambda m: f"import {m.group(1)}{SUFFIX}.{m.group(2)}",
                   text)
     text = _IMPORT.sub(imported, text)
+    text = _BY_NAME.sub(lambda m: f"{m.group(1)}{m.group(2)}{SUFFIX}.", text)
     return _RESOURCE.sub(lambda m: f'resources.files("{m.group(1)}{SUFFIX}")', text)
 
 
