@@ -1,7 +1,7 @@
 """Benchmark of the loop's acceptance rule on data it has never seen (plain script, hours of CPU):
 
-    python benchmarks/bench_loop_rule.py [--workers 2] [--seeds-baseline 20] [--seeds-effect 10] [--out FILE]
-                                         [--log FILE] [--from-log FILE] [--max-wall S]
+    python benchmarks/bench_loop_rule.py [--workers 2] [--seeds-baseline 20] [--seeds-effect 10] [--first-seed 0]
+                                         [--out FILE] [--log FILE] [--from-log FILE] [--max-wall S]
 
 Synthetic data (validation.synthetic) with 20 seeds of baseline-only data and 10 seeds of each hidden effect,
 every seed a different generator variant (validation.synthetic.Design): point count 24-60, slip grid random or
@@ -83,8 +83,8 @@ def _cases(args) -> list:
     effects = [e for e in args.effects.split(",") if e]
     cases = []
     for s in range(max(args.seeds_baseline, args.seeds_effect)):
-        cases += [(None, s)] if s < args.seeds_baseline else []
-        cases += [(e, s) for e in effects if s < args.seeds_effect]
+        cases += [(None, args.first_seed + s)] if s < args.seeds_baseline else []
+        cases += [(e, args.first_seed + s) for e in effects if s < args.seeds_effect]
     return cases
 
 
@@ -134,12 +134,25 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--seeds-baseline", type=int, default=20)
     ap.add_argument("--seeds-effect", type=int, default=10)
+    ap.add_argument("--first-seed", type=int, default=0,
+                    help="seeds first-seed, first-seed + 1, ... (the stored table: 0; fresh data: e.g. 100)")
     ap.add_argument("--effects", default=",".join(TRUE_EFFECTS), help="comma-separated hidden effects")
     ap.add_argument("--out", default=loop_benchmark_path())
     ap.add_argument("--log", default=None, help="append each finished case to this JSON-lines file")
     ap.add_argument("--from-log", default=None, help="make the table from this JSON-lines log; run nothing")
     ap.add_argument("--max-wall", type=float, default=None, help="start no new case after this many seconds")
     args = ap.parse_args()
+    for name, value, low in (("--workers", args.workers, 1), ("--seeds-baseline", args.seeds_baseline, 0),
+                             ("--seeds-effect", args.seeds_effect, 0), ("--first-seed", args.first_seed, 0)):
+        if value < low:
+            ap.error(f"{name} must be >= {low}, got {value}")
+    unknown = [e for e in args.effects.split(",") if e and e not in TRUE_EFFECTS]
+    if unknown:
+        ap.error(f"--effects: unknown hidden effect(s) {unknown}; known: {', '.join(TRUE_EFFECTS)}")
+    for name, path in (("--out", args.out), ("--log", args.log)):
+        folder = os.path.dirname(os.path.abspath(path)) if path else None
+        if folder and not os.path.isdir(folder):
+            ap.error(f"{name} {path}: the folder {folder} does not exist")
     t0 = time.perf_counter()
     if args.from_log:
         with open(args.from_log, encoding="utf-8") as fh:
@@ -168,7 +181,7 @@ def main() -> int:
                             cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip() or "unknown"
     n_planned = args.seeds_baseline + args.seeds_effect * len([e for e in args.effects.split(",") if e])
     doc = {"commit": commit, "date": datetime.date.today().isoformat(),
-           "settings": (f"{len(records)} of {n_planned} cases run; "
+           "settings": (f"{len(records)} of {n_planned} cases run (seeds from {args.first_seed}); "
                         f"{n_base} baseline seeds run (of {args.seeds_baseline} asked), >= {n_eff} seeds per "
                         f"hidden effect run (of {args.seeds_effect} asked); "
                         f"points {POINTS}, loads {LOADS}, noise x{NOISE_LEVELS}, slip grids random/levels with and "
