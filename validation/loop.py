@@ -256,7 +256,7 @@ def run_loop(data: MeasuredData, *, soil: str | None = None, plates=None, folds:
     rows = _rows_not_modelled(baseline, current)
     notes = list(setup.notes) + notes + _row_notes(rows, data.n_points)
     if not added:
-        notes.append(_no_effect_note(unexplained, rows))
+        notes.append(_no_effect_note(unexplained, rows, bool(steps), max_effects, diagnoses[-1], alpha))
     settings = {"folds": len(setup.folds), "alpha": alpha, "min_gain": min_gain, "max_effects": max_effects,
                 "fitted": list(setup.model.fitted), "start_soil": setup.soil_name, "seed": seed,
                 "acceptance_rule": ACCEPTANCE_RULE, "diagnosis_rule": DIAGNOSIS_RULE, "workers": n_workers,
@@ -366,15 +366,27 @@ def _row_notes(rows, n_points) -> list:
     return out
 
 
-def _no_effect_note(unexplained, rows) -> str:
-    """What 'no effect added' means here: never 'follows the baseline' while rows are not modelled."""
+def _no_effect_note(unexplained, rows, tried: bool, max_effects: int, diagnosis, alpha: float) -> str:
+    """What 'no effect added' means here, as far as the run saw: never 'follows the baseline' while rows are not
+    modelled; 'no candidate passed' only where candidates were judged; no structure is not the noise."""
     missing = sorted(set(rows["baseline_fit"]) | set(rows["baseline_held_out"]))
     if missing:
         return (f"no effect added, and the baseline does not describe all the data: {len(missing)} row(s) could not "
                 "be modelled (see the notes above)")
     if unexplained:
-        return "no effect added: no candidate passed the acceptance rule"
-    return "no effect added: the held-out residuals show no structure; the data follows the baseline"
+        found = ", ".join(f"{u['channel']} ~ {u['covariate']}" for u in unexplained)
+        if tried:
+            return f"no effect added: no candidate passed the acceptance rule (structure left: {found})"
+        if max_effects == 0:
+            return f"no effect added: max_effects = 0, no candidate was tried (structure left: {found})"
+        return f"no effect added: the structure found ({found}) matches no candidate effect"
+    tested = sorted({t.covariate for t in diagnosis} - {"constant"})
+    trends = [c for c in tested if "*" not in c]
+    pairs = [c for c in tested if "*" in c]
+    looked = "a bias" + (f", trends in {', '.join(trends)}" if trends else "") + (
+        f", the interactions {', '.join(pairs)}" if pairs else "")
+    return (f"no effect added: the held-out residuals show no structure ({looked}; Holm-adjusted p >= {alpha:g}); "
+            "whether their size is the measurement noise is not judged (the data carry no noise estimate)")
 
 
 def _fmt(d: dict) -> str:

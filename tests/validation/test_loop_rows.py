@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from validation.crossval import kfold_indices
-from validation.diagnosis import diagnose
-from validation.loop import run_loop
+from validation.diagnosis import StructureTest, diagnose
+from validation.loop import _no_effect_note, run_loop
 from validation.loop_report import json_ready
 from validation.synthetic import synthetic_data
 
@@ -70,3 +70,30 @@ def test_a_fold_count_that_is_not_a_whole_number_in_range_is_refused(folds):
         run_loop(synthetic_data(n_points=12), folds=folds, fitted=("phi",), max_effects=0, workers=1)
     with pytest.raises(ValueError, match="folds"):
         kfold_indices(12, folds)
+
+
+def test_no_effect_note_says_what_the_run_did():
+    # max_effects = 0: the structure is found but no candidate is judged, so none "failed the rule"
+    result = run_loop(synthetic_data("offset_drawbar_pull", n_points=16, seed=0), folds=2, fitted=("phi",),
+                      max_effects=0, workers=1, n_starts=1)
+    assert result.steps == [] and result.unexplained
+    note = result.notes[-1]
+    assert "no candidate was tried" in note and "passed" not in note and "drawbar_pull ~ constant" in note
+    # baseline data: no structure, and the size of the residuals is not claimed to be the noise
+    plain = run_loop(synthetic_data(None, n_points=16, seed=0), folds=2, fitted=("phi",), max_effects=1, workers=1,
+                     n_starts=1)
+    assert plain.effects_added == () and not plain.unexplained
+    assert "show no structure" in plain.notes[-1] and "not judged" in plain.notes[-1]
+    assert not any("follows the baseline" in n for n in plain.notes)
+
+
+def test_no_effect_note_branches():
+    rows = {"baseline_fit": [], "baseline_held_out": []}
+    left = [{"channel": "torque", "covariate": "slip"}]
+    assert _no_effect_note(left, rows, True, 2, [], 0.01).startswith("no effect added: no candidate passed")
+    assert "matches no candidate effect" in _no_effect_note(left, rows, False, 2, [], 0.01)
+    assert "max_effects = 0" in _no_effect_note(left, rows, False, 0, [], 0.01)
+    tests = [StructureTest("torque", c, "F", 1.0, 0.5, 0.5, False) for c in ("constant", "slip", "slip*run_index")]
+    note = _no_effect_note([], rows, False, 2, tests, 0.05)
+    assert "trends in slip" in note and "interactions slip*run_index" in note and "p >= 0.05" in note
+    assert "could not be modelled" in _no_effect_note(left, dict(rows, baseline_fit=[3]), True, 2, [], 0.01)
