@@ -12,7 +12,8 @@ Why it is worth a line (measured, ``benchmarks/bench_rover_loop.py``, docs/rover
 effect that bends the upper third of the slip curve is carried by 3-4 held-out slopes, and an exact sign-flip
 test of n slopes whose gain is carried by m of them cannot fall below about 2^-m. On seeds 10-20 every visible
 hidden effect the loop did not name failed (b) alone, and was the indicated one; no baseline data set had a
-candidate failing (b) alone.
+candidate failing (b) alone. On the fresh seed 30 one did (slip-sinkage on baseline data: gain 35 %, likelihood
+ratio 11, sign-flip p 0.095): an indication is what the run saw, not evidence that the effect is there.
 
 Symbol table
 ------------
