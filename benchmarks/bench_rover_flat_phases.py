@@ -64,6 +64,7 @@ def watched(watch: Watch):
         return value
 
     def newton_solve(*args):
+        watch.update = -1                           # (a non-finite derivative stops it before any update)
         out = newton(*args)
         if not out[0]:                              # not converged: a new Jacobian, or (with a current one) h / 2
             watch.newton.append(watch.update)
