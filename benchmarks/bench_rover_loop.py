@@ -77,9 +77,11 @@ def design(seed: int, hidden: str, slopes: int | None = None) -> dict:
             "regular": regular, "seed": seed}
 
 
-def _data(d, noise=True):
+def _data(d, noise=True, noise_seed=None):
+    """The synthetic data of design ``d`` (noise seed 100 + its seed unless ``noise_seed``; ``noise`` False: none)."""
     return synthetic_rover_data("scarecrow", d["soil"], 9.81, d["slopes_deg"], d["effects"],
-                                noise=d["noise"] if noise else 0.0, seed=100 + d["seed"],
+                                noise=d["noise"] if noise else 0.0,
+                                seed=100 + d["seed"] if noise_seed is None else noise_seed,
                                 sinkage_noise=None if d["sinkage_noise"] is None else
                                 (d["sinkage_noise"] if noise else 0.0))
 

@@ -14,23 +14,20 @@ Each draw is printed as a JSON line as it finishes.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 
 from scipy import stats
 
-from bench_rover_loop import ALPHA, CANDIDATES, design
+from bench_rover_loop import ALPHA, CANDIDATES, _data, design
+from rovers import strict_json
 from validation.rover_loop import run_rover_loop
-from validation.rover_synthetic import synthetic_rover_data
 
 
 def draw(d: dict, candidate: str, k: int) -> float:
     """The candidate's likelihood ratio on draw k of design d."""
-    data = synthetic_rover_data("scarecrow", d["soil"], 9.81, d["slopes_deg"], d["effects"], noise=d["noise"],
-                                seed=5000 + k, sinkage_noise=d["sinkage_noise"])
-    r = run_rover_loop(data, alpha=ALPHA, max_effects=1, candidates=(candidate,), baseline_sobol=0,
-                       candidate_sobol=0)
+    r = run_rover_loop(_data(d, noise_seed=5000 + k), alpha=ALPHA, max_effects=1, candidates=(candidate,),
+                       baseline_sobol=0, candidate_sobol=0)
     return float(r.steps[0].trials[0].lr.statistic)
 
 
@@ -41,7 +38,8 @@ def main(argv=None) -> int:
     ap.add_argument("--first-draw", type=int, default=0)
     ap.add_argument("--candidate", default="slip_sinkage", choices=CANDIDATES)
     args = ap.parse_args(argv)
-    for name, value, low in (("--seed", args.seed, 0), ("--draws", args.draws, 1), ("--first-draw", args.first_draw, 0)):
+    checks = (("--seed", args.seed, 0), ("--draws", args.draws, 1), ("--first-draw", args.first_draw, 0))
+    for name, value, low in checks:
         if value < low:
             ap.error(f"{name} must be >= {low}, got {value}")
     d = design(args.seed, "none")
@@ -49,8 +47,8 @@ def main(argv=None) -> int:
     for k in range(args.first_draw, args.first_draw + args.draws):
         t0 = time.perf_counter()
         lrs.append(draw(d, args.candidate, k))
-        print(json.dumps({"seed": args.seed, "draw": k, "lr": lrs[-1], "s": round(time.perf_counter() - t0, 1)}),
-              flush=True)
+        record = {"seed": args.seed, "draw": k, "lr": lrs[-1], "s": round(time.perf_counter() - t0, 1)}
+        print(strict_json.dumps(record), flush=True)
     critical = float(stats.chi2.isf(ALPHA, 1))
     # the null law of a parameter on the edge of its box: P(Lambda >= x) = chi2_1.sf(x) / 2 for x > 0
     expected = len(lrs) * 0.5 * stats.chi2.sf(critical, 1)
