@@ -9,22 +9,25 @@ Slip-dependent sinkage exponent (Ding et al. 2011)
     .. math:: p(z) = \left(\frac{k_c}{b} + k_\phi\right) z^{\,n + n_1 s}
 
 Multipass (a wheel in the ruts of the wheels ahead)
-    A wheel whose centre line lies within the rut of a wheel ahead of it (|y_i - y_j| < b / 2, x_j > x_i;
-    the deformable terrain of the dynamic model reads the loading state at the contact point too) reloads the
-    soil that wheel left: Wong's unloading-reloading line (:mod:`terra.multipass`), with the local sinkage z'
+    A wheel whose width overlaps the rut of a wheel ahead of it (|y_i - y_j| < b, x_j > x_i) reloads the soil
+    that wheel left: Wong's unloading-reloading line (:mod:`terra.multipass`), with the local sinkage z'
     measured from the rut surface z_s, as terra's :class:`terra.interface.SoftSoilContact` does:
 
     .. math::
 
         p(z') = p_{reload}(z_s + z'), \qquad z_s = z_u - p_u / k_u, \qquad k_u = k_0 + A_u z_u
 
-    The loading state (z_u, p_u) at a wheel's centre line is that of the soil after every wheel ahead of it
-    on that line has passed, in the order they passed: a pass to the total depth z_t = z_s + z' > z_u leaves
-    z_u = z_t and p_u = p_virgin(z_t); a shallower pass leaves the state unchanged. The reported sinkage is the
-    total depth below the undisturbed surface, z_s + z'.
+    The ground across the wheels is cut into lateral strips at the wheels' side edges y_i +- b/2. The loading
+    state (z_u, p_u) of a strip is that of the soil after every wheel over it has passed, in the order they
+    passed: a pass to the total depth z_t = z_s + z' > z_u leaves z_u = z_t and p_u = p_virgin(z_t); a shallower
+    pass leaves the state unchanged. A wheel reads the mean over its width of its strips' z_s, z_u, p_u, k_u (and
+    of the shear h they keep; virgin strips 0, 0, 0, k_0), as the dynamic model's contact reads the deformable
+    terrain's cells across its width (:func:`terra.contact_frame.contact_geometry`): a wheel a fraction f of whose
+    width lies in the rut ahead meets f of that rut. The reported sinkage is the total depth below the
+    undisturbed surface, z_s + z'.
 
 Repetitive shear in the rut (:mod:`terra.repetitive_shear`, as the dynamic model's terrain keeps it)
-    The rut also keeps the shear displacement h that the last wheel ahead on the line left at its exit; the
+    The rut also keeps the shear displacement h that the last wheel over it left at its exit; the
     following wheel mobilises Janosi-Hanamoto's stress at j_m = |j| + h (1 - exp(-|j| / K_e)) with
     K_e = ``shear_reload`` K (``terra.steady_state(..., shear_history=(h, 0, K_e))``), and itself leaves, at its
     exit (rim angle -theta_2), Eq. (12) continued from the history:
@@ -34,7 +37,7 @@ Repetitive shear in the rut (:mod:`terra.repetitive_shear`, as the dynamic model
         j_{exit} = r_s\left[(\theta_1 + \theta_2)\rho - (\sin\theta_1 + \sin\theta_2)(\rho - s_x)\right],
         \qquad h_{next} = j_{exit} + h\left(1 - e^{-j_{exit}/K_e}\right)
 
-Wheels are evaluated by rank (rank 0: no wheel ahead on its line; rank r: every wheel ahead has rank < r), one
+Wheels are evaluated by rank (rank 0: no wheel ahead overlaps it; rank r: every wheel ahead has rank < r), one
 :func:`terra.steady_state` call per rank, vectorised over any leading shape.
 
 Symbol table
@@ -48,6 +51,7 @@ n_1        ``slip_sinkage``      growth of the sinkage exponent with slip       
 z'         ``local_sinkage``     sinkage below the local (rutted) surface               m
 z_s        ``rut_depth``         rut left by the wheels ahead                           m
 z_u, p_u   ``z_u, p_u``          largest depth so far and its pressure                  m, Pa
+f_is       ``cover``             fraction of wheel i's width over strip s               1
 h          ``history``           shear displacement the rut keeps (along the heading)   m
 K_e        ``K_e``               elastic reloading displacement, shear_reload K         m
 k_0, A_u   ``repetitive``        Wong's unloading slope k_u = k_0 + A_u z_u             Pa/m, Pa/m^2
@@ -77,23 +81,48 @@ __all__ = ["RutLayout", "WheelStates", "rut_layout", "no_ruts", "wheel_steady_st
 
 @dataclass(frozen=True)
 class RutLayout:
-    """Which wheels run in which ruts: for each wheel, the wheels ahead on its centre line, in passing order.
+    """Which wheels run in which ruts: for each wheel, the wheels ahead whose ruts it overlaps, in passing order,
+    and the lateral strips of ground under each wheel.
 
     Attributes
     ----------
     ahead : tuple of tuples of int, length 6
-        ``ahead[i]``: indices of the wheels whose rut wheel i's centre line lies in, front-most first.
+        ``ahead[i]``: indices of the wheels whose ruts wheel i's width overlaps, front-most first.
     ranks : tuple of tuples of int
         Wheels grouped by rank (0: on fresh soil), evaluated group after group.
+    cover : ndarray (6, n_s), optional
+        f_is, the fraction of wheel i's width over strip s (rows sum to 1). Default: one strip per line of
+        wheels, wheel i wholly in the ruts of ``ahead[i]`` (and they in each other's).
 
     Examples
     --------
     >>> no_ruts().ranks
     ((0, 1, 2, 3, 4, 5),)
+    >>> RutLayout(((), (), (0,), (1,), (0, 2), (1, 3)), ((0, 1), (2, 3), (4, 5))).cover.tolist()
+    [[1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 1.0], [1.0, 0.0], [0.0, 1.0]]
     """
 
     ahead: tuple
     ranks: tuple
+    cover: np.ndarray = None
+
+    def __post_init__(self):
+        if self.cover is None:
+            # one strip per line: the wheels joined by "in the rut of", each wholly on its line's strip
+            line = list(range(6))
+
+            def root(i):
+                while line[i] != i:
+                    i = line[i]
+                return i
+
+            for i, js in enumerate(self.ahead):
+                for j in js:
+                    line[root(i)] = root(j)
+            roots = sorted({root(i) for i in range(6)})
+            cover = np.zeros((6, len(roots)))
+            cover[np.arange(6), [roots.index(root(i)) for i in range(6)]] = 1.0
+            object.__setattr__(self, "cover", cover)
 
 
 def no_ruts() -> RutLayout:
@@ -110,19 +139,22 @@ def no_ruts() -> RutLayout:
 def rut_layout(centres, width: float) -> RutLayout:
     """The :class:`RutLayout` of wheels at ``centres`` (6, 3) [m] (x forward, y left) of width ``width`` [m].
 
-    Wheel j is ahead of wheel i on its line when x_j > x_i and |y_i - y_j| < b / 2.
+    Wheel j is ahead of wheel i in its rut when x_j > x_i and their widths overlap, |y_i - y_j| < b; the strips
+    are cut at every wheel's side edges y_j +- b/2, and f_is is the share of wheel i's width over strip s.
 
     Examples
     --------
-    MER's placeholder layout: the middle wheels (track 1.242 m) run in the front wheels' ruts (track 1.106 m,
-    0.068 m < b / 2 = 0.08 m off their centre lines), the rear wheels in both:
+    MER's placeholder layout: the middle wheels (track 1.242 m) run 0.068 m outboard of the front wheels' ruts
+    (track 1.106 m), 1 - 0.068 / 0.16 = 57.5 % of their width in them; the rear wheels in both:
 
     >>> centres = [[0.569, 0.553, 0], [0.569, -0.553, 0], [-0.046, 0.621, 0], [-0.046, -0.621, 0],
     ...            [-0.605, 0.553, 0], [-0.605, -0.553, 0]]
     >>> layout = rut_layout(centres, 0.16)
     >>> layout.ahead[2], layout.ahead[4], layout.ranks
     ((0,), (0, 2), ((0, 1), (2, 3), (4, 5)))
-    >>> rut_layout(centres, 0.12).ahead[2]                  # narrower wheels: the middle ones miss the ruts
+    >>> round(float(layout.cover[2] @ (layout.cover[0] > 0)), 12)      # the middle wheel's share of the front rut
+    0.575
+    >>> rut_layout(centres, 0.06).ahead[2]                  # narrower wheels: the middle ones miss the ruts
     ()
     """
     c = np.asarray(centres, dtype=float)
@@ -132,13 +164,18 @@ def rut_layout(centres, width: float) -> RutLayout:
         raise ValueError(f"wheel width must be finite and > 0 m, got {width!r}")
     ahead = []
     for i in range(6):
-        js = [j for j in range(6) if c[j, 0] > c[i, 0] and abs(c[i, 1] - c[j, 1]) < 0.5 * width]
+        js = [j for j in range(6) if c[j, 0] > c[i, 0] and abs(c[i, 1] - c[j, 1]) < width]
         ahead.append(tuple(sorted(js, key=lambda j: -c[j, 0])))
     rank = [0] * 6
     for i in sorted(range(6), key=lambda i: -c[i, 0]):
         rank[i] = 1 + max((rank[j] for j in ahead[i]), default=-1)
     ranks = tuple(tuple(i for i in range(6) if rank[i] == r) for r in range(max(rank) + 1))
-    return RutLayout(tuple(ahead), ranks)
+    # the strips between the wheels' side edges, and f_is = |strip s within wheel i| / b
+    edges = np.unique(np.concatenate([c[:, 1] - 0.5 * width, c[:, 1] + 0.5 * width]))
+    lo = np.maximum(edges[None, :-1], c[:, 1, None] - 0.5 * width)
+    hi = np.minimum(edges[None, 1:], c[:, 1, None] + 0.5 * width)
+    cover = np.maximum(hi - lo, 0.0) / width
+    return RutLayout(tuple(ahead), ranks, cover)
 
 
 @dataclass(frozen=True)
@@ -244,29 +281,26 @@ def wheel_steady_states(wheel, soil, loads, slip, *, layout: RutLayout | None = 
     if any(layout.ahead) and repetitive is None:
         raise ValueError("a wheel runs in a rut: give the repetitive-loading law (Wong's k_0, A_u)")
     DP, M, z, z_rut = (np.zeros(N.shape) for _ in range(4))
-    # loading state (z_u, p_u) and exit shear h of the soil each wheel has passed, filled rank by rank
-    z_u_left, p_u_left, h_left = np.zeros(N.shape), np.zeros(N.shape), np.zeros(N.shape)
+    # loading state (z_u, p_u) and exit shear h of each lateral strip of ground, as the wheels pass rank by rank
+    cover = layout.cover
+    strips = N.shape[:-1] + (cover.shape[1],)
+    z_u_strip, p_u_strip, h_strip = np.zeros(strips), np.zeros(strips), np.zeros(strips)
     K_e = None if repetitive is None else repetitive.shear_reload * soil.K
     for group in layout.ranks:
         g = list(group)
         exponent = (soil.n + slip_sinkage * s[..., g])[..., None]
         virgin = _virgin_law(wheel, soil, exponent)
-        z_u, p_u, h = (np.zeros(N.shape[:-1] + (len(g),)) for _ in range(3))
-        for k, i in enumerate(g):
-            for j in layout.ahead[i]:
-                # a pass deeper than z_u loads along the virgin curve; a shallower one reloads elastically
-                deeper = z_u_left[..., j] > z_u[..., k]
-                z_u[..., k] = np.where(deeper, z_u_left[..., j], z_u[..., k])
-                p_u[..., k] = np.where(deeper, p_u_left[..., j], p_u[..., k])
-            if layout.ahead[i]:
-                # the rut keeps the shear of the last wheel that passed (the nearest ahead)
-                h[..., k] = h_left[..., layout.ahead[i][-1]]
+        f = cover[g].T                                              # (n_s, len(g)): the group's shares
+        # the mean over each wheel's width of its strips' z_u, p_u and the shear they keep
+        z_u, p_u, h = z_u_strip @ f, p_u_strip @ f, h_strip @ f
         law = None
         z_s = np.zeros_like(z_u)
         if np.any(z_u > 0.0):
-            k_u = repetitive.unloading_stiffness(z_u)
-            # Wong's unloading line: rut z_s = z_u - p_u / k_u
-            z_s = rut_depth(z_u, p_u, k_u)
+            # Wong's unloading line of each strip: k_u = k_0 + A_u z_u (k_0 on virgin soil), rut z_s = z_u - p_u / k_u
+            k_u_strip = repetitive.unloading_stiffness(z_u_strip)
+            z_s = rut_depth(z_u_strip, p_u_strip, k_u_strip) @ f
+            # ... their means across each wheel (k_u: that of virgin soil where nothing passed)
+            k_u = np.where(z_u > 0.0, k_u_strip @ f, repetitive.k_0)
             zs, zu, pu, ku = (a[..., None] for a in (z_s, z_u, p_u, k_u))
 
             def law(zp, zs=zs, zu=zu, pu=pu, ku=ku, virgin=virgin):
@@ -276,13 +310,18 @@ def wheel_steady_states(wheel, soil, loads, slip, *, layout: RutLayout | None = 
             law = virgin
         history = (h, 0.0, K_e) if np.any(h != 0.0) else None
         state = terra.steady_state(wheel, soil, N[..., g], s[..., g], pressure=law, shear_history=history)
-        h_left[..., g] = _exit_shear(wheel, state, s[..., g], h, 1.0 if K_e is None else K_e)
+        h_exit = _exit_shear(wheel, state, s[..., g], h, 1.0 if K_e is None else K_e)
         DP[..., g], M[..., g] = state.drawbar_pull, state.torque
         z_rut[..., g] = z_s
         z[..., g] = z_s + state.sinkage
-        # what this wheel leaves behind on its line: the deeper of its own depth and the state it met
+        # what each wheel leaves on the strips under it: a pass deeper than a strip's z_u loads it along the virgin
+        # curve, a shallower one reloads it elastically; the strips keep the shear of the last wheel over them
         own = z[..., g]
-        leave_own = own > z_u
-        z_u_left[..., g] = np.where(leave_own, own, z_u)
-        p_u_left[..., g] = np.where(leave_own, virgin(own[..., None])[..., 0], p_u)
+        p_own = virgin(own[..., None])[..., 0]
+        for k, i in enumerate(g):
+            under = cover[i] > 0.0
+            deeper = own[..., k, None] > z_u_strip[..., under]
+            z_u_strip[..., under] = np.where(deeper, own[..., k, None], z_u_strip[..., under])
+            p_u_strip[..., under] = np.where(deeper, p_own[..., k, None], p_u_strip[..., under])
+            h_strip[..., under] = h_exit[..., k, None]
     return WheelStates(DP, M, z, z_rut)

@@ -13,6 +13,12 @@ With the terrain normal n and the axle direction y_w (the carrier's y axis, worl
 normal is sampled below the centre, then at q, one fixed-point step), and the velocities v_x = v.e_x,
 v_y = v.e_y, v_n = v.n, spin omega = w.y_w.
 
+On a terrain with memory (ruts, :class:`terra.terrain.DeformableTerrain`) and a wheel of width b, the rut depth in
+h(q) and the soil memory are their mean across the wheel, over the segment q + s b e_y, -1/2 <= s <= 1/2
+(:meth:`terra.terrain.DeformableTerrain.height_and_memory`): a wheel partly over a rut rests on what lies under
+its whole width, not on the cell under its mid-plane (the lateral counterpart of the effective road height a
+tyre's enveloping model takes over its contact patch). The undeformed surface is read at q.
+
 Symbol table
 ------------
 =======  ============  ====================================================  ======
@@ -109,7 +115,7 @@ class ContactGeometry:
 
 
 def contact_geometry(positions, rotations, velocities, angular_velocities, radius: float,
-                     terrain) -> ContactGeometry:
+                     terrain, width=None) -> ContactGeometry:
     """Contact frame, penetration and velocities for k wheels (arrays (k, 3), (k, 3, 3), (k, 3), (k, 3)).
 
     Returns a :class:`ContactGeometry`. See the module docstring.
@@ -122,7 +128,11 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     radius : float
         Wheel radius r, m.
     terrain : terrain
-        Anything with ``normal(x, y)`` and ``height(x, y)``, or ``height_and_memory(x, y)`` (:mod:`terra.terrain`).
+        Anything with ``normal(x, y)`` and ``height(x, y)``, or ``height_and_memory(x, y, lateral, width)``
+        (:mod:`terra.terrain`).
+    width : float, optional
+        Wheel width b, m: a terrain with memory is read across it (its mean, see the module docstring); None: at
+        the mid-plane point q.
 
     Returns
     -------
@@ -147,17 +157,20 @@ def contact_geometry(positions, rotations, velocities, angular_velocities, radiu
     q = c - radius * d
     q_x, q_y = q[:, 0], q[:, 1]
     n = terrain.normal(q_x, q_y)
-    height_and_memory = getattr(terrain, "height_and_memory", None)
-    if height_and_memory is None:
-        h, memory = terrain.height(q_x, q_y), None
-    else:
-        # a terrain with memory: the height and the soil memory at (q_x, q_y) from one reading of its cells
-        h, memory = height_and_memory(q_x, q_y)
-    # penetration of the lowest rim point below the tangent plane through (q_x, q_y, h(q))
-    z = (h - q[:, 2]) * n[:, 2]
     e_x = cross_rows(y_w, n)
     e_x /= np.sqrt(_add(e_x * e_x, axis=1, keepdims=True))
     e_y = cross_rows(n, e_x)
+    height_and_memory = getattr(terrain, "height_and_memory", None)
+    if height_and_memory is None:
+        h, memory = terrain.height(q_x, q_y), None
+    elif width is None:
+        # a terrain with memory: the height and the soil memory at (q_x, q_y) from one reading of its cells
+        h, memory = height_and_memory(q_x, q_y)
+    else:
+        # ... their mean across the wheel, along e_y (its horizontal components) over the width b
+        h, memory = height_and_memory(q_x, q_y, e_y[:, :2], width)
+    # penetration of the lowest rim point below the tangent plane through (q_x, q_y, h(q))
+    z = (h - q[:, 2]) * n[:, 2]
     frame = np.concatenate([e_x[:, :, None], e_y[:, :, None], n[:, :, None]], axis=2)
     # v_x = v.e_x, v_y = v.e_y, v_n = v.n (one product with the frame)
     v_c = _add(np.asarray(velocities, dtype=float)[:, :, None] * frame, axis=1)

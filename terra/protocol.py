@@ -234,6 +234,11 @@ class GroundContact:
     radius: float
     speed_floor: float
 
+    def reading_width(self):
+        """The width b [m] across which the contact reads a terrain's memory (ruts), or None: at the mid-plane
+        (:func:`terra.contact_frame.contact_geometry`). A soft-soil contact reads across its wheel."""
+        return None
+
     @property
     def n_states(self) -> int:
         """Number of states per wheel (``state_layout.size``)."""
@@ -276,7 +281,8 @@ class GroundContact:
                 raise ValueError(f"{name} has shape {np.shape(value)}, expected {shape} (k wheels)")
         if frame not in FRAMES:
             raise ValueError(f"frame = {frame!r} is not one of {FRAMES}")
-        geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain)
+        geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain,
+                               self.reading_width())
         # slip angle beta = atan(v_y / v_x), floored at rest (reported)
         beta = np.arctan2(geo.v_y, np.maximum(np.abs(geo.v_x), self.speed_floor))
         parts = self._forces(geo, np.asarray(states, dtype=float), terrain)

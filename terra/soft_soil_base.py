@@ -101,7 +101,13 @@ class SoftSoilBase(GroundContact):
         self.transient_shear = transient_shear
         self._constants = {}
 
+    def reading_width(self):
+        """The wheel's width b [m]: a soft-soil contact reads a terrain's memory (ruts) across its whole width
+        (:func:`terra.contact_frame.contact_geometry`; a subclass returning None reads at the mid-plane)."""
+        return self._width()
+
     def _width(self) -> float:
+        """The wheel's width b, m: what its ruts cover and what it reads of a terrain's memory."""
         return self.wheel.width
 
     def _soil_constants(self, soil) -> SoilConstants:
@@ -123,13 +129,15 @@ class SoftSoilBase(GroundContact):
             return self._soil_constants(first)
         return SoilConstants.stack([self._soil_constants(s) for s in soils])
 
-    @staticmethod
-    def _memory(terrain, geo):
-        """What the soil under the contact points P remembers (:class:`terra.terrain.SoilMemory`): the reading at
-        the lowest rim points q where P = q + z n has their x and y (a vertical normal), else read at P."""
+    def _memory(self, terrain, geo):
+        """What the soil under the contact points P remembers (:class:`terra.terrain.SoilMemory`) across the
+        wheel's width: the reading at the lowest rim points q where P = q + z n has their x and y (a vertical
+        normal), else read at P."""
         if geo.memory is not None and not geo.frame[:, :2, 2].any():
             return geo.memory
-        return terrain.soil_memory(geo.point[:, 0], geo.point[:, 1])
+        width = self.reading_width()
+        return terrain.soil_memory(geo.point[:, 0], geo.point[:, 1], None if width is None else geo.frame[:, :2, 1],
+                                   width)
 
     def _ratios(self, geo, states, theta_1):
         """Rolling and slip ratios the shear laws see (:mod:`terra.combined_shear`; with the transient shear those of
@@ -241,7 +249,7 @@ class SoftSoilBase(GroundContact):
             return 0
         ws = wheel_state
         geo = contact_geometry(ws.position[None], ws.rotation[None], ws.velocity[None], ws.angular_velocity[None],
-                               self.radius, terrain)
+                               self.radius, terrain, self.reading_width())
         if float(geo.z[0]) <= 0.0:
             return 0
         exit_shear = self._exit_shear(geo, state, terrain)[0]
@@ -259,13 +267,14 @@ class SoftSoilBase(GroundContact):
         deepened."""
         if not hasattr(terrain, "record_pass"):
             return 0
-        geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain)
+        geo = contact_geometry(positions, rotations, velocities, angular_velocities, self.radius, terrain,
+                               self.reading_width())
         rows = np.flatnonzero(geo.z > 0.0)
         if not len(rows):
             return 0
         if len(rows) < len(geo.z):   # the wheels in the soil only
             picked = (np.asarray(a, dtype=float)[rows] for a in (positions, rotations, velocities, angular_velocities))
-            geo = contact_geometry(*picked, self.radius, terrain)
+            geo = contact_geometry(*picked, self.radius, terrain, self.reading_width())
         exit_shear = self._exit_shear(geo, None, terrain)
         lowest = geo.point - geo.z[:, None] * geo.frame[:, :, 2]       # lowest rim points
         headings = np.arctan2(geo.frame[:, 1, 0], geo.frame[:, 0, 0])

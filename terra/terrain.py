@@ -42,7 +42,10 @@ f        ``berm_fraction``  fraction of a rut's volume pushed into side berms   
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -141,8 +144,9 @@ class Terrain:
         zero = 0.0 * (np.asarray(x, dtype=float) + np.asarray(y, dtype=float))
         return zero, zero, zero, zero + 1.0
 
-    def soil_memory(self, x, y) -> SoilMemory:
-        """Virgin soil everywhere (:class:`SoilMemory` with zeros)."""
+    def soil_memory(self, x, y, lateral=None, width=None) -> SoilMemory:
+        """Virgin soil everywhere (:class:`SoilMemory` with zeros; ``lateral``, ``width`` as for a terrain with
+        memory, nothing to read across)."""
         zero = 0.0 * (np.asarray(x, dtype=float) + np.asarray(y, dtype=float))
         return SoilMemory(zero, zero, zero, zero + 1.0, zero, zero, virgin=True)
 
@@ -153,6 +157,15 @@ class Terrain:
 # ----------------------------------------------------------------------------------- deformable terrain
 #: the cell fields of a DeformableTerrain that contacts read, in the order of its one array of them
 _CELL_FIELDS = ("thickness", "z_u", "p_u", "k_u", "shear_x", "shear_y")
+
+
+@lru_cache(maxsize=16)
+def _midpoints(width: float, m: int) -> np.ndarray:
+    """The midpoints s_l b = ((l + 1/2) / m - 1/2) b of m equal parts of a segment of length b = ``width`` centred
+    on 0 (read-only, one per width and count)."""
+    s = ((np.arange(m) + 0.5) / m - 0.5) * width
+    s.setflags(write=False)
+    return s
 
 
 @dataclass
@@ -267,13 +280,32 @@ class DeformableTerrain:
         self._last_stencil = (key, stencil)
         return stencil
 
-    def _read(self, x, y, fields: slice):
+    def _read(self, x, y, fields: slice, lateral=None, width=None):
         """Values of the cell fields ``fields`` (a slice of thickness, z_u, p_u, k_u, shear_x, shear_y) at (x, y),
         the C^1 quadratic B-spline reading of the cell values (:mod:`terra.cell_reading`; virgin cells beyond the
-        grid's edge); the thickness t comes out as the rut depth z_s = H - t."""
+        grid's edge); the thickness t comes out as the rut depth z_s = H - t. With ``lateral`` (the horizontal
+        components (..., 2) of a direction e) and ``width`` b [m]: the mean over the segment (x, y) + s b e,
+        -1/2 <= s <= 1/2, by the midpoint rule on m = max(2, ceil(b / Delta)) points (at most a cell apart: the
+        reading is a quadratic between cell edges, so the rule is off by at most (b / m)^2 max|f''| / 24)."""
         virgin = np.array([0.0, 0.0, 0.0, self.repetitive_loading.k_0, 0.0, 0.0])[fields]
         complement = self.layer_thickness if (fields.start or 0) == 0 else None
-        return read_cells(self._cell_fields()[fields], self._stencil(x, y), virgin, complement)
+        if width is None:
+            return read_cells(self._cell_fields()[fields], self._stencil(x, y), virgin, complement)
+        if not (width > 0.0 and math.isfinite(width)):
+            raise ValueError(f"width {width!r} m is outside the allowed range (0, inf): the width a wheel reads the "
+                             f"cells across")
+        x, y, e = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(lateral, dtype=float)
+        if e.shape != np.shape(x) + (2,):
+            raise ValueError(f"lateral must have shape {np.shape(x) + (2,)} (the horizontal components of each "
+                             f"wheel's lateral axis), got {e.shape}")
+        # the midpoints s_l b of m equal parts of the segment across the wheel
+        s = _midpoints(width, max(2, math.ceil(width / self.cell_size)))
+        m = len(s)
+        read = read_cells(self._cell_fields()[fields], self._stencil(x[..., None] + e[..., 0, None] * s,
+                                                                      y[..., None] + e[..., 1, None] * s),
+                          virgin, complement)
+        # the mean of the m readings across the wheel
+        return np.add.reduce(read, axis=-1) * (1.0 / m)
 
     def rut_depth(self, x, y):
         """Rut depth z_s = H - t at (x, y), the C^1 reading of the cells (:mod:`terra.cell_reading`), 0 well outside
@@ -306,13 +338,38 @@ class DeformableTerrain:
         # k_u: the slope of Wong's line the cells were unloaded along, k_u = k_0 + A_u z_u (or the contact's own)
         return np.maximum(z_s, 0.0), z_u, p_u, np.where(z_u > 0.0, k_u, self.repetitive_loading.k_0)
 
-    def soil_memory(self, x, y) -> SoilMemory:
-        """:meth:`loading_state` and :meth:`shear_history` in one :class:`SoilMemory` (one reading)."""
-        return self._memory_of(self._read(x, y, slice(0, 6)))
+    def soil_memory(self, x, y, lateral=None, width=None) -> SoilMemory:
+        """:meth:`loading_state` and :meth:`shear_history` in one :class:`SoilMemory` (one reading); with
+        ``lateral`` (horizontal components (k, 2) of a wheel's lateral axis e_y) and its ``width`` b [m]: the mean
+        of the cells' reading across the wheel (see :meth:`height_and_memory`)."""
+        return self._memory_of(self._read(x, y, slice(0, 6), lateral, width))
 
-    def height_and_memory(self, x, y):
-        """(:meth:`height`, :meth:`soil_memory`) at (x, y) from one reading of the cells (the same numbers)."""
-        fields = self._read(x, y, slice(0, 6))
+    def height_and_memory(self, x, y, lateral=None, width=None):
+        """(:meth:`height`, :meth:`soil_memory`) at (x, y) from one reading of the cells (the same numbers).
+
+        With ``lateral`` (the horizontal components (k, 2) of a wheel's lateral axis e_y) and the wheel's ``width``
+        b [m], the cell fields (rut depth, loading state, shear history) are their mean across the wheel, over the
+        segment (x, y) + s b e_y, -1/2 <= s <= 1/2 (the midpoint rule on max(2, ceil(b / Delta)) points): a wheel
+        half over a rut sees half its depth, as the soil under its whole width would carry it, not the cell under
+        its mid-plane. The undeformed surface is read at (x, y).
+
+        Examples
+        --------
+        A rut 20 mm deep on the left (y > 0, cells of 0.02 m) and a wheel 0.16 m wide whose mid-plane runs 0.02 m
+        inside it: the mid-plane reads the whole rut, the wheel's width (5/8 of it over the rut) 12.5 mm:
+
+        >>> import terra
+        >>> from terra.multipass import RepetitiveLoading
+        >>> g = DeformableTerrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (-0.5, 0.5), (-0.5, 0.5), 0.02,
+        ...                       RepetitiveLoading(2e7, 5e8), 0.3, 1600.0, 0.0)
+        >>> left = g.cell_centres()[1] > 0.0
+        >>> g.thickness[left] -= 0.02
+        >>> h_mid = g.height_and_memory(np.array([0.0]), np.array([0.02]))[0]
+        >>> h_wide = g.height_and_memory(np.array([0.0]), np.array([0.02]), np.array([[0.0, 1.0]]), 0.16)[0]
+        >>> round(float(h_mid[0]) * 1e3, 9), round(float(h_wide[0]) * 1e3, 9)
+        (-20.0, -12.5)
+        """
+        fields = self._read(x, y, slice(0, 6), lateral, width)
         return self.surface.height(x, y) - fields[0], self._memory_of(fields)
 
     def _memory_of(self, fields) -> SoilMemory:

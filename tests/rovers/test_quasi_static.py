@@ -243,13 +243,47 @@ def test_following_wheels_in_the_ruts_gain_traction_from_the_shear_the_rut_keeps
     assert np.all(lost.drawbar_pull[2:] < lost.drawbar_pull[0])
 
 
-def test_rut_layout_threshold_is_half_the_wheel_width():
+def test_rut_layout_threshold_is_the_wheel_width_and_the_share_is_the_overlap():
     def centres(dy):
         return [[1, 0.5, 0], [1, -0.5, 0], [0, 0.5 + dy, 0], [0, -0.5 - dy, 0], [-1, 0.5, 0], [-1, -0.5, 0]]
-    assert rut_layout(centres(0.0799), 0.16).ahead[2] == (0,)
-    assert rut_layout(centres(0.0801), 0.16).ahead[2] == ()
+    # any overlap of the widths puts a wheel in the rut ahead; widths side by side do not
+    assert rut_layout(centres(0.1599), 0.16).ahead[2] == (0,)
+    assert rut_layout(centres(0.1601), 0.16).ahead[2] == ()
+    # the share of the middle wheel's width over the front rut: 1 - |dy| / b; the rear wheel meets both ruts
+    for dy in (0.0, 0.03, 0.068, 0.12):
+        layout = rut_layout(centres(dy), 0.16)
+        assert np.allclose(layout.cover.sum(axis=1), 1.0, rtol=0, atol=1e-12)
+        assert math.isclose(float(layout.cover[2] @ (layout.cover[0] > 0)), 1 - dy / 0.16, abs_tol=1e-12)
+        assert math.isclose(float(layout.cover[3] @ (layout.cover[1] > 0)), 1 - dy / 0.16, abs_tol=1e-12)
+        assert layout.ahead[4] == ((0, 2) if dy < 0.16 else (0,))
     with pytest.raises(ValueError, match="wheel width must be finite and > 0 m"):
         rut_layout(centres(0.0), 0.0)
+
+
+def test_a_wheel_partly_over_the_rut_ahead_meets_the_share_of_it_over_its_width():
+    """The middle wheel with a fraction f of its width in the front wheel's rut (the rest on fresh soil) reloads the
+    mean of the two: f z_s, f z_u, f p_u, f k_u + (1 - f) k_0 and f h, by hand with terra.steady_state."""
+    wheel, law, dy = terra.wheels.MER, RepetitiveLoading(2e7, 5e8), 0.05
+    f = 1 - dy / wheel.width
+    centres = [[1, 0.5, 0], [1, -0.5, 0], [0, 0.5 + dy, 0], [0, -0.5 - dy, 0], [-1, 3.0, 0], [-1, -3.0, 0]]
+    loads, slip = np.array([110.0, 110.0, 95.0, 95.0, 100.0, 100.0]), np.full(6, 0.35)
+    w = wheel_steady_states(wheel, SAND, loads, slip, layout=rut_layout(centres, wheel.width), repetitive=law)
+    front = terra.steady_state(wheel, SAND, 110.0, 0.35)
+    bekker = SAND.k_c / wheel.width + SAND.k_phi
+    z_u, p_u = front.sinkage, bekker * front.sinkage ** SAND.n
+    k_u = 2e7 + 5e8 * z_u
+    z_s = rut_depth(z_u, p_u, k_u)
+    virgin = lambda z: bekker * np.maximum(z, 0.0) ** SAND.n
+    reload = lambda zp: reloading_pressure(f * z_s + zp, f * z_u, f * p_u, f * k_u + (1 - f) * 2e7, virgin)
+    h = wheel.radius * (front.entry_angle - 0.65 * math.sin(front.entry_angle))
+    middle = terra.steady_state(wheel, SAND, 95.0, 0.35, pressure=reload, shear_history=(f * h, 0.0, 0.1 * SAND.K))
+    assert math.isclose(w.rut_depth[2], f * z_s, rel_tol=1e-12)
+    assert math.isclose(w.sinkage[2], f * z_s + middle.sinkage, rel_tol=1e-9)
+    assert math.isclose(w.drawbar_pull[2], middle.drawbar_pull, rel_tol=1e-9)
+    # the rear wheels far outboard: fresh soil, as the front ones
+    assert w.rut_depth[4] == 0.0 and math.isclose(w.drawbar_pull[4], terra.steady_state(wheel, SAND, 100.0,
+                                                                                            0.35).drawbar_pull,
+                                                  rel_tol=1e-9)
 
 
 def test_rut_wheels_need_the_repetitive_law():

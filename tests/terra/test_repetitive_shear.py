@@ -83,16 +83,29 @@ def test_a_following_wheel_gains_net_traction_in_the_rut():
     assert math.isclose(float(ground.shear_history(0.0, 0.0)[0]), j_exit, rel_tol=1e-9)
 
 
+class MidPlaneContact(SoftSoilContact):
+    """The soft-soil contact reading the ruts under its mid-plane only (before it read them across its width)."""
+
+    def reading_width(self):
+        return None
+
+
 def test_without_the_history_the_second_pass_loses_traction_as_before():
-    # the identity that pins the history as the cause: a rut whose history is wiped gives the old numbers
-    model = SoftSoilContact(WHEEL, None, 0.0, 1e-3, 0.0, transient_shear=False)
-    ground, second, s_2, _ = _rut_and_second_pass(model, LAW)
-    ground.shear_x[:] = ground.shear_y[:] = 0.0
-    z_s = float(ground.rut_depth(0.0, 0.0))
-    ws = lambda z: WheelState([0.0, 0.0, WHEEL.radius - z_s - z], np.eye(3), [0.05, 0.0, 0.0],
-                              [0.0, 0.05 / (WHEEL.radius * 0.8), 0.0])
-    z = brentq(lambda z: model.evaluate(0.0, ws(z), [], ground)[3].normal_force - 60.0, 1e-6, 0.05, xtol=1e-13)
-    assert math.isclose(model.evaluate(0.0, ws(z), [], ground)[3].longitudinal_force, -1.3855, abs_tol=5e-4)
+    # the identity that pins the history as the cause: a rut whose history is wiped gives the old numbers (read at
+    # the mid-plane, as then), and across the wheel's width the same loss against the first pass (-0.41 N)
+    for model, expected in ((MidPlaneContact(WHEEL, None, 0.0, 1e-3, 0.0, transient_shear=False), -1.3855),
+                            (SoftSoilContact(WHEEL, None, 0.0, 1e-3, 0.0, transient_shear=False), None)):
+        ground, second, s_2, _ = _rut_and_second_pass(model, LAW)
+        ground.shear_x[:] = ground.shear_y[:] = 0.0
+        z_s = float(ground.rut_depth(0.0, 0.0))
+        ws = lambda z: WheelState([0.0, 0.0, WHEEL.radius - z_s - z], np.eye(3), [0.05, 0.0, 0.0],
+                                  [0.0, 0.05 / (WHEEL.radius * 0.8), 0.0])
+        z = brentq(lambda z: model.evaluate(0.0, ws(z), [], ground)[3].normal_force - 60.0, 1e-6, 0.05, xtol=1e-13)
+        pull = model.evaluate(0.0, ws(z), [], ground)[3].longitudinal_force
+        if expected is not None:
+            assert math.isclose(pull, expected, abs_tol=5e-4)
+        else:
+            assert pull < -0.4075 - 0.9
 
 
 def test_a_wheel_parked_in_a_rut_feels_no_shear():

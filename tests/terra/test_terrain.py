@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
+from scipy.integrate import quad
 from scipy.optimize import brentq
 
 import terra
@@ -46,17 +47,35 @@ def test_second_and_third_pass_sink_less_and_pull_more_at_the_same_slip():
     # the second pass at slip 0.3 pulled less than the first (the short arc of the rut mobilised little shear)
     terrain = deformable()
     model = SoftSoilContact(WHEEL, None, damping=0.0, speed_floor=1e-3, exit_angle=0.0, transient_shear=False)
-    results = []
+    b, cell = WHEEL.width, terrain.cell_size
+    edges = np.arange(-0.3, 0.3 + cell / 2, cell)
+
+    def width_mean():
+        # the mean of the mid-plane readings over y in [-b/2, b/2] (scipy's quad between the cell edges, where the
+        # B-spline reading is a quadratic)
+        return quad(lambda y: float(terrain.rut_depth(0.5, y)), -b / 2, b / 2, points=edges[np.abs(edges) < b / 2],
+                    limit=200, epsabs=1e-13)[0] / b
+
+    results, mid_plane, means = [], [], []
     for _ in range(3):
         results.append(equilibrium(model, terrain, 0.5))
+        mid_plane.append(float(terrain.rut_depth(0.5, 0.0)))
+        means.append(width_mean())
         drive_through(model, terrain, np.arange(0.1, 0.95, 0.02))
     first, second, third = results
     assert second.sinkage < first.sinkage and third.sinkage < first.sinkage
     assert first.longitudinal_force < second.longitudinal_force < third.longitudinal_force
     assert second.rolling_resistance < first.rolling_resistance
-    # the rut the first wheel left is its sinkage minus Wong's elastic rebound p_u / k_u
+    # the rut the first wheel left is its sinkage minus Wong's elastic rebound p_u / k_u (under its mid-plane) ...
     p_u = terra.pressure_sinkage.bekker_pressure(first.sinkage, SOIL.k_c, SOIL.k_phi, SOIL.n, WHEEL.width)
-    assert np.isclose(second.rut_depth, first.sinkage - p_u / LAW.unloading_stiffness(first.sinkage), rtol=1e-6)
+    wong = first.sinkage - p_u / LAW.unloading_stiffness(first.sinkage)
+    assert mid_plane[0] == 0.0 and np.isclose(mid_plane[1], wong, rtol=1e-6)
+    # ... and the second wheel reads it across its width, to the bound of the midpoint rule on m = ceil(b / Delta)
+    # points, h^2 max|f''| / 24 with h = b / m and |f''| <= 2 z_s / Delta^2 (the reading's second difference at a
+    # rut edge between two cells); the rut's edges, blurred by the reading, take a little of the mean
+    h = b / math.ceil(b / cell)
+    assert abs(second.rut_depth - means[1]) <= h**2 * (2 * wong / cell**2) / 24
+    assert 0.9 * wong < second.rut_depth < wong
 
 
 def test_rut_depth_stays_constant_where_no_wheel_passed():

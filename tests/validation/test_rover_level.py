@@ -85,9 +85,13 @@ def test_prediction_at_pitch_solves_for_the_terrain_slope(mer):
     wanted = np.radians([3.0, 7.0])
     p = predict_rover_slip(mer, SAND, G_MARS, 0.05, wanted, opts, slope_is_pitch=True)
     assert np.allclose(p.pitch, wanted, atol=2e-7)
-    # MER's rear wheels run deepest in the ruts: the chassis noses up by about 0.3 deg (0.36 deg before the ruts
-    # kept the shear of the wheel ahead: the following wheels now slip less and sink less below the rut floor)
-    assert np.allclose(np.degrees(p.pitch - p.slope), 0.30, atol=0.05)
+    # MER's rear wheels run deepest, in the ruts of the front and (57.5 % of their width) the middle wheels: the
+    # chassis noses up, by the pitch of the pose at those depths (0.3 deg when the ruts were read at the wheels'
+    # mid-planes: the middle wheels then met nearly the whole front rut)
+    d = p.wheel_sinkage
+    assert np.all(d[:, 4:] > d[:, :2]) and np.all(d[:, 4:] > d[:, 2:4])
+    assert np.allclose(p.pitch - p.slope, chassis_pitch(mer, d), rtol=1e-9)
+    assert np.all((np.degrees(p.pitch - p.slope) > 0.0) & (np.degrees(p.pitch - p.slope) < 0.5))
 
 
 def test_prediction_rejects_bad_speed_and_a_foreign_model(mer):
