@@ -11,11 +11,13 @@ Slip-dependent sinkage exponent (Ding et al. 2011)
 Multipass (a wheel in the ruts of the wheels ahead)
     A wheel whose width overlaps the rut of a wheel ahead of it (|y_i - y_j| < b, x_j > x_i) reloads the soil
     that wheel left: Wong's unloading-reloading line (:mod:`terra.multipass`), with the local sinkage z'
-    measured from the rut surface z_s, as terra's :class:`terra.interface.SoftSoilContact` does:
+    measured from the rut surface z_s, as terra's :class:`terra.interface.SoftSoilContact` does, on the means
+    over the wheel's width of the strips s under it (shares f_is):
 
     .. math::
 
-        p(z') = p_{reload}(z_s + z'), \qquad z_s = z_u - p_u / k_u, \qquad k_u = k_0 + A_u z_u
+        p(z') = p_{reload}(\bar z_s + z'), \qquad \bar z_s = \sum_s f_{is}\,(z_{u,s} - p_{u,s} / k_{u,s}),
+        \qquad k_{u,s} = k_0 + A_u z_{u,s}, \qquad \bar z_u = \sum_s f_{is} z_{u,s}, \ \bar p_u, \ \bar k_u, \ \bar h
 
     The ground across the wheels is cut into lateral strips at the wheels' side edges y_i +- b/2. The loading
     state (z_u, p_u) of a strip is that of the soil after every wheel over it has passed, in the order they
@@ -123,6 +125,12 @@ class RutLayout:
             cover = np.zeros((6, len(roots)))
             cover[np.arange(6), [roots.index(root(i)) for i in range(6)]] = 1.0
             object.__setattr__(self, "cover", cover)
+        cover = np.asarray(self.cover, dtype=float)
+        if (cover.ndim != 2 or cover.shape[0] != 6 or not np.all(np.isfinite(cover)) or np.any(cover < 0.0)
+                or not np.allclose(cover.sum(axis=1), 1.0, rtol=0.0, atol=1e-9)):
+            raise ValueError(f"cover must be a (6, n_s) array of shares >= 0 whose rows sum to 1 (each wheel's "
+                             f"width over the strips), got shape {cover.shape}")
+        object.__setattr__(self, "cover", cover)
 
 
 def no_ruts() -> RutLayout:
@@ -291,7 +299,7 @@ def wheel_steady_states(wheel, soil, loads, slip, *, layout: RutLayout | None = 
         exponent = (soil.n + slip_sinkage * s[..., g])[..., None]
         virgin = _virgin_law(wheel, soil, exponent)
         f = cover[g].T                                              # (n_s, len(g)): the group's shares
-        # the mean over each wheel's width of its strips' z_u, p_u and the shear they keep
+        # width mean over the strips: z_u = sum_s f_is z_u,s, the same for p_u and the shear h they keep
         z_u, p_u, h = z_u_strip @ f, p_u_strip @ f, h_strip @ f
         law = None
         z_s = np.zeros_like(z_u)

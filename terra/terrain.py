@@ -304,7 +304,7 @@ class DeformableTerrain:
         read = read_cells(self._cell_fields()[fields], self._stencil(x[..., None] + e[..., 0, None] * s,
                                                                       y[..., None] + e[..., 1, None] * s),
                           virgin, complement)
-        # the mean of the m readings across the wheel
+        # width mean (docs/equations.md): f_bar(q) = (1/m) sum_l f(q + s_l b e_y)
         return np.add.reduce(read, axis=-1) * (1.0 / m)
 
     def rut_depth(self, x, y):
@@ -345,13 +345,18 @@ class DeformableTerrain:
         return self._memory_of(self._read(x, y, slice(0, 6), lateral, width))
 
     def height_and_memory(self, x, y, lateral=None, width=None):
-        """(:meth:`height`, :meth:`soil_memory`) at (x, y) from one reading of the cells (the same numbers).
+        r"""(:meth:`height`, :meth:`soil_memory`) at (x, y) from one reading of the cells (the same numbers).
 
         With ``lateral`` (the horizontal components (k, 2) of a wheel's lateral axis e_y) and the wheel's ``width``
-        b [m], the cell fields (rut depth, loading state, shear history) are their mean across the wheel, over the
-        segment (x, y) + s b e_y, -1/2 <= s <= 1/2 (the midpoint rule on max(2, ceil(b / Delta)) points): a wheel
-        half over a rut sees half its depth, as the soil under its whole width would carry it, not the cell under
-        its mid-plane. The undeformed surface is read at (x, y).
+        b [m], the cell fields f (rut depth, loading state, shear history) are their mean across the wheel, over
+        the segment (x, y) + s b e_y, -1/2 <= s <= 1/2, by the midpoint rule (this project; docs/equations.md,
+        "the cells read across a wheel's width"):
+
+        .. math:: \bar f(q) = \frac{1}{m}\sum_{l=1}^{m} f\left(q + s_l\, b\, e_y\right), \qquad
+                  s_l = \frac{l - 1/2}{m} - \frac12, \qquad m = \max\left(2, \lceil b / \Delta \rceil\right)
+
+        A wheel half over a rut sees half its depth, as the soil under its whole width would carry it, not the cell
+        under its mid-plane. The undeformed surface is read at (x, y).
 
         Examples
         --------

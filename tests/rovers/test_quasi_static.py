@@ -258,6 +258,9 @@ def test_rut_layout_threshold_is_the_wheel_width_and_the_share_is_the_overlap():
         assert layout.ahead[4] == ((0, 2) if dy < 0.16 else (0,))
     with pytest.raises(ValueError, match="wheel width must be finite and > 0 m"):
         rut_layout(centres(0.0), 0.0)
+    line = (((), (), (0,), (1,), (0, 2), (1, 3)), ((0, 1), (2, 3), (4, 5)))
+    with pytest.raises(ValueError, match=r"rows sum to 1 .* got shape \(6, 2\)"):
+        RutLayout(*line, np.full((6, 2), 0.4))
 
 
 def test_a_wheel_partly_over_the_rut_ahead_meets_the_share_of_it_over_its_width():
