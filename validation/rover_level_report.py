@@ -119,7 +119,9 @@ ASSUMPTIONS = (
     "Grousers: 24 x 7.5 mm, shear at the grouser tips (terra's shear radius r + h_g); sinkage reported to the "
     "grouser tips (rim depth + h_g). Smooth wheels are shown as the alternative.",
     "Multipass: the prediction puts every wheel on fresh soil; the rut variants put the middle and rear wheels in "
-    "the front wheels' ruts (Wong's reloading, k_0 2e7 Pa/m, A_u 5e8 Pa/m^2 PLACEHOLDER), with or without the "
+    "the ruts of the wheels ahead, each over the share of its width that lies in them (the lateral strips of "
+    "rovers.wheel_steady_states, as the dynamic contact reads the cells across its width; Wong's reloading, k_0 "
+    "2e7 Pa/m, A_u 5e8 Pa/m^2 PLACEHOLDER), with or without the "
     "shear the rut keeps (K_e = 0.1 K PLACEHOLDER). The fresh-soil variant is the headline because it is the one "
     "the dynamic model holds as a steady climb (with the shear history the dynamic climb in ruts is a stick-slip "
     "cycle, docs/rover_level.md); it is also the closest to the data, which the reader should weigh.",

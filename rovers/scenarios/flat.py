@@ -1,6 +1,7 @@
 """``rovermob simulate flat``: drive straight on flat soft soil at a commanded speed (default 0.05 m/s).
 
-The middle and rear wheels run in the ruts left by the front wheels (multipass, the terrain remembers).
+The middle and rear wheels run in the ruts left by the wheels ahead, or partly over them (multipass, the terrain
+remembers; a wheel reads the ruts across its width).
 Checks: a symmetric rover keeps its heading within 1 deg and its roll within 0.5 deg.
 """
 from __future__ import annotations
