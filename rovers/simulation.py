@@ -21,6 +21,7 @@ wall-time budget).
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass, field
@@ -306,9 +307,11 @@ def run(prepared: PreparedRun, progress=None) -> RunOutput:
             state_atol = options.state_atol(atol, system.n_q, system.n_u, len(names))
             t_eval = np.linspace(t, t1, max(2, int(round((t1 - t) / options.dt_out)) + 1))
             first_step = _first_step(settled, method, t1 - t, options)
-            res = simulate(system, (t, t1), q, u, loads=loads, z0=z, extra_names=names, prescribed=prescribed,
-                           events=events, method=method, rtol=rtol, atol=state_atol, max_step=options.max_step,
-                           t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps, first_step=first_step)
+            # the terrain's cells stay as they are until the commit after the chunk (its readings skip untouched cells)
+            with contextlib.nullcontext() if prepared.ground is None else prepared.ground.frozen():
+                res = simulate(system, (t, t1), q, u, loads=loads, z0=z, extra_names=names, prescribed=prescribed,
+                               events=events, method=method, rtol=rtol, atol=state_atol, max_step=options.max_step,
+                               t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps, first_step=first_step)
             settled = None if res.step_size is None or res.status < 0 else (method, res.step_size)
             nfev += res.nfev
             n_rhs += res.n_rhs

@@ -49,6 +49,8 @@ name                       value               meaning / source
 """
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 
 from terra.interface import RheologicalContact, RigidGroundContact, SoftSoilContact, WheelState
@@ -283,6 +285,14 @@ class SixWheelGround:
         outputs = {"slip": out.slip, "sinkage": out.sinkage, "normal_load": out.normal_force,
                    "drawbar_pull": out.longitudinal_force, "forward_speed": v_x}
         return F, T, np.asarray(rates, dtype=float).ravel(), outputs
+
+    def frozen(self):
+        """The context a chunk is integrated in: the terrain's cells do not change inside it (between two commits),
+        so that a deformable terrain's readings skip the cells no wheel touched
+        (:meth:`terra.terrain.DeformableTerrain.frozen_cells`, the same numbers); no context for a terrain
+        without cells."""
+        frozen_cells = getattr(self.terrain, "frozen_cells", None)
+        return contextlib.nullcontext() if frozen_cells is None else frozen_cells()
 
     def commit(self, res, rover) -> int:
         """Record the six ruts after a chunk ``res`` (an mbs SimulationResult); returns cells deepened."""

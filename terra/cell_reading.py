@@ -57,6 +57,7 @@ References
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -195,9 +196,115 @@ def cell_stencil(x, y, origin, cell_size: float, n_cells) -> CellStencil:
     if inside:
         outside = np.zeros(weights.shape[1])
     else:
-        outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - np.add.reduce(weights, axis=0))
+        outside = np.where(in_grid.all(axis=0).all(axis=0), 0.0, 1.0 - _over_cells(weights))
         np.maximum(outside, 0.0, out=outside)
     return CellStencil(cells, weights, outside, np.shape(x), inside)
+
+
+@dataclass(frozen=True)
+class TouchedCells:
+    r"""Which cells of a grid some wheel has touched, as a summed-area table: tells, for boxes of query points,
+    whether every cell a reading in the box takes is untouched (its reading is then the virgin values exactly, no
+    stencil needed).
+
+    A reading at a point takes the cells ``floor(f) - 1`` to ``floor(f) + 1`` along each axis (f the point's position
+    in cells from the grid's corner, :func:`cell_stencil`); a box of points takes at most the cells from the least
+    to the largest of those (the position in cells computed as :func:`cell_stencil` does it: rounding is monotone, so
+    no point of the box lies beyond its corners). :meth:`untouched` counts the touched cells in that range from the
+    table (four look-ups a box):
+
+    .. math:: S_{ij} = \sum_{i' < i,\ j' < j} \mathrm{touched}_{i'j'}, \qquad
+              N = S_{i_1 j_1} - S_{i_0 j_1} - S_{i_1 j_0} + S_{i_0 j_0}
+
+    (the count in the cells [i_0, i_1) x [j_0, j_1)).
+
+    Attributes
+    ----------
+    table : ndarray of int, shape (n_x + 1, n_y + 1)
+        S, the number of touched cells below each index pair.
+    origin : (float, float)
+        The grid's corner (x_0, y_0), m.
+    cell_size : float
+        Delta, m.
+
+    Examples
+    --------
+    One touched cell, (5, 5) of a 10 x 10 grid of 0.1 m cells: a box from cell 3 to cell 4 along x (its readings
+    take cells 2 to 5) meets it, one in cell 3 (cells 2 to 4) does not:
+
+    >>> touched = np.zeros((10, 10), dtype=bool)
+    >>> touched[5, 5] = True
+    >>> t = TouchedCells.of(touched, (0.0, 0.0), 0.1)
+    >>> t.untouched(np.array([0.365, 0.34]), np.array([0.55, 0.55]), np.array([0.045, 0.02])).tolist()
+    [False, True]
+    """
+
+    table: np.ndarray
+    origin: tuple
+    cell_size: float
+
+    def __post_init__(self):
+        # the corner and the cell counts shaped for the (axis, low/high, N) corners of untouched (made once)
+        corner = np.array(self.origin, dtype=float).reshape(2, 1, 1)
+        counts = (np.array(self.table.shape, dtype=float) - 1.0).reshape(2, 1, 1)
+        for name, value in (("_corner", corner), ("_counts", counts)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def of(cls, touched, origin, cell_size: float) -> "TouchedCells":
+        """The table of a boolean grid ``touched`` (n_x, n_y)."""
+        touched = np.asarray(touched, dtype=bool)
+        table = np.zeros((touched.shape[0] + 1, touched.shape[1] + 1), dtype=np.int64)
+        # S_ij = sum of touched over i' < i, j' < j
+        np.cumsum(np.cumsum(touched, axis=0, dtype=np.int64), axis=1, out=table[1:, 1:])
+        table.setflags(write=False)
+        return cls(table, (float(origin[0]), float(origin[1])), float(cell_size))
+
+    def untouched(self, x, y, half_x=0.0, half_y=0.0) -> np.ndarray:
+        """True for each box [x - half_x, x + half_x] x [y - half_y, y + half_y] (arrays of one shape, m; half
+        extents >= 0) whose readings take untouched cells only (cells beyond the grid count as untouched: they are
+        virgin)."""
+        shape = np.shape(x)
+        # the box's corners in cells, (axis, low/high, N), as cell_stencil computes a position (rounding is
+        # monotone: the position of every point in the box lies between those of its corners)
+        f = np.empty((2, 2, math.prod(shape)))
+        x, y = np.reshape(x, -1), np.reshape(y, -1)
+        np.subtract(x, half_x, out=f[0, 0])
+        np.add(x, half_x, out=f[0, 1])
+        np.subtract(y, half_y, out=f[1, 0])
+        np.add(y, half_y, out=f[1, 1])
+        f -= self._corner
+        f *= 1.0 / self.cell_size
+        if not math.isfinite(np.add.reduce(f, axis=None)):
+            return np.zeros(shape, dtype=bool)   # a position that is not finite: read from the cells (their NaN)
+        # the cells [i_0, i_1) x [j_0, j_1) the readings take: from floor(f_lo) - 1 to floor(f_hi) + 1, in the grid
+        np.floor(f, out=f)
+        f += _BOX_OFFSETS
+        np.maximum(f, 0.0, out=f)
+        np.minimum(f, self._counts, out=f)
+        index = f.astype(np.intp)
+        # the four corners' entries of the summed-area table, (x end, y end, N), and the count of touched cells
+        S = self.table.ravel()[index[0][:, None] * self.table.shape[1] + index[1][None, :]]
+        return (S[1, 1] - S[0, 1] - S[1, 0] + S[0, 0] == 0).reshape(shape)
+
+
+#: the offsets from floor(f) of the first cell and of the end (exclusive) of the cells a box's readings take, for
+#: the low and the high corner
+_BOX_OFFSETS = np.array([-1.0, 2.0]).reshape(1, 2, 1)
+_BOX_OFFSETS.setflags(write=False)
+
+
+def _over_cells(a):
+    """The sum over the nine cells (axis -2) of ``a`` (..., 9, N), the terms added in order for any number of points
+    N (np.add.reduce pairs the terms of an axis where it is contiguous, for one point: a reading would then depend
+    in its last bit on how many points are read with it)."""
+    if a.shape[-1] > 1:
+        return np.add.reduce(a, axis=-2)
+    total = a[..., 0, :].copy()
+    for c in range(1, a.shape[-2]):
+        total += a[..., c, :]
+    return total
 
 
 def read_cells(cells, stencil: CellStencil, virgin, complement=None):
@@ -225,7 +332,7 @@ def read_cells(cells, stencil: CellStencil, virgin, complement=None):
         np.subtract(complement, taken[0], out=taken[0])
     taken *= stencil.weights
     # f = sum_ij v_ij B_i B_j, the cells beyond the edge at their virgin value
-    read = np.add.reduce(taken, axis=1)
+    read = _over_cells(taken)
     if not stencil.inside:
         read += np.asarray(virgin, dtype=float)[:, None] * stencil.outside
     return read.reshape((cells.shape[0],) + stencil.shape)

@@ -44,13 +44,14 @@ from __future__ import annotations
 
 import math
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
 
 from terra._checks import check_range, check_scalar
-from terra.cell_reading import CellStencil, cell_stencil, read_cells
+from terra.cell_reading import CellStencil, TouchedCells, cell_stencil, read_cells
 from terra.multipass import RepetitiveLoading, rut_depth
 from terra.rut_footprint import rut_footprints, wheels_share_cells
 from terra.surfaces import CosineBump, FlatSurface, SlopeSurface, surface_normal  # noqa: F401  (re-exported)
@@ -240,6 +241,7 @@ class DeformableTerrain:
         cells[0], cells[3] = self.layer_thickness, self.repetitive_loading.k_0
         self._bind(cells)
         self._last_stencil = None       # (key, stencil) of the last reading (see _stencil)
+        self._touched = None            # TouchedCells inside frozen_cells(), else None
 
     def _bind(self, cells) -> None:
         """The cell fields (thickness, z_u, p_u, k_u, shear_x, shear_y) as views of one array."""
@@ -286,26 +288,87 @@ class DeformableTerrain:
         grid's edge); the thickness t comes out as the rut depth z_s = H - t. With ``lateral`` (the horizontal
         components (..., 2) of a direction e) and ``width`` b [m]: the mean over the segment (x, y) + s b e,
         -1/2 <= s <= 1/2, by the midpoint rule on m = max(2, ceil(b / Delta)) points (at most a cell apart: the
-        reading is a quadratic between cell edges, so the rule is off by at most (b / m)^2 max|f''| / 24)."""
+        reading is a quadratic between cell edges, so the rule is off by at most (b / m)^2 max|f''| / 24).
+
+        Inside :meth:`frozen_cells` a reading whose cells no wheel touched is the virgin values (0, and k_0 for
+        k_u), the numbers the cells give there, without the stencil."""
         virgin = np.array([0.0, 0.0, 0.0, self.repetitive_loading.k_0, 0.0, 0.0])[fields]
         complement = self.layer_thickness if (fields.start or 0) == 0 else None
-        if width is None:
+        e = s = None
+        if width is not None:
+            if not (width > 0.0 and math.isfinite(width)):
+                raise ValueError(f"width {width!r} m is outside the allowed range (0, inf): the width a wheel reads "
+                                 f"the cells across")
+            x, y, e = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(lateral, dtype=float)
+            if e.shape != np.shape(x) + (2,):
+                raise ValueError(f"lateral must have shape {np.shape(x) + (2,)} (the horizontal components of each "
+                                 f"wheel's lateral axis), got {e.shape}")
+            # the midpoints s_l b of m equal parts of the segment across the wheel
+            s = _midpoints(width, max(2, math.ceil(width / self.cell_size)))
+        touched = getattr(self, "_touched", None)     # (a terrain unpickled from a version without it: None)
+        if touched is None:
+            return self._read_cells(x, y, fields, virgin, complement, e, s)
+        # frozen cells: the readings that take untouched cells only are the virgin values
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.shape != y.shape:
+            x, y = np.broadcast_arrays(x, y)
+        # the box of the reading's points: (x, y) +- (b / 2) |e| (the midpoints s_l lie inside it)
+        half = (0.0, 0.0) if e is None else np.abs(e * (0.5 * width)).transpose((e.ndim - 1,) + tuple(range(x.ndim)))
+        clean = touched.untouched(x, y, half[0], half[1])
+        out = np.empty((len(virgin),) + x.shape)
+        out[...] = virgin.reshape((-1,) + (1,) * x.ndim)
+        if not clean.all():
+            rest = ~clean
+            out[:, rest] = self._read_cells(x[rest], y[rest], fields, virgin, complement,
+                                            None if e is None else e[rest], s)
+        return out
+
+    def _read_cells(self, x, y, fields: slice, virgin, complement, e, s):
+        """:meth:`_read` from the cells: at (x, y), or (``e`` the lateral directions, ``s`` the midpoints) the mean
+        over the points (x, y) + s_l e."""
+        if e is None:
             return read_cells(self._cell_fields()[fields], self._stencil(x, y), virgin, complement)
-        if not (width > 0.0 and math.isfinite(width)):
-            raise ValueError(f"width {width!r} m is outside the allowed range (0, inf): the width a wheel reads the "
-                             f"cells across")
-        x, y, e = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(lateral, dtype=float)
-        if e.shape != np.shape(x) + (2,):
-            raise ValueError(f"lateral must have shape {np.shape(x) + (2,)} (the horizontal components of each "
-                             f"wheel's lateral axis), got {e.shape}")
-        # the midpoints s_l b of m equal parts of the segment across the wheel
-        s = _midpoints(width, max(2, math.ceil(width / self.cell_size)))
         m = len(s)
         read = read_cells(self._cell_fields()[fields], self._stencil(x[..., None] + e[..., 0, None] * s,
-                                                                      y[..., None] + e[..., 1, None] * s),
+                                                                       y[..., None] + e[..., 1, None] * s),
                           virgin, complement)
         # width mean (docs/equations.md): f_bar(q) = (1/m) sum_l f(q + s_l b e_y)
         return np.add.reduce(read, axis=-1) * (1.0 / m)
+
+    def touched_cells(self) -> np.ndarray:
+        """(n_x, n_y) booleans: the cells some wheel (or the user) changed, any read field away from its virgin value
+        (thickness H; z_u, p_u and the shear 0). k_u is left out: it enters a reading only where z_u > 0."""
+        cells = self._cell_fields()
+        return ((cells[0] != self.layer_thickness) | (cells[1] != 0.0) | (cells[2] != 0.0) | (cells[4] != 0.0)
+                | (cells[5] != 0.0))
+
+    @contextmanager
+    def frozen_cells(self):
+        """A context in which the cells do not change: the readings inside it skip the stencil wherever they take
+        only cells no wheel touched (:class:`terra.cell_reading.TouchedCells`, made once on entry), the same
+        numbers as outside it. For a run's chunk between two commits of the ruts (``rovers.simulation.run``);
+        :meth:`record_pass` and :meth:`record_passes` are refused inside it, and the cell arrays must not be
+        written there.
+
+        Examples
+        --------
+        >>> import terra
+        >>> from terra.multipass import RepetitiveLoading
+        >>> g = DeformableTerrain(FlatSurface(0.0), terra.soils.get("dry_sand"), (-0.5, 0.5), (-0.5, 0.5), 0.02,
+        ...                       RepetitiveLoading(2e7, 5e8), 0.3, 1600.0, 0.0)
+        >>> g.thickness[g.cell_centres()[1] > 0.0] -= 0.02
+        >>> x, y = np.zeros(2), np.array([0.02, -0.2])
+        >>> with g.frozen_cells():
+        ...     inside = g.height_and_memory(x, y)[0]
+        >>> bool(np.array_equal(inside, g.height_and_memory(x, y)[0])), np.round(inside, 12).tolist()
+        (True, [-0.02, 0.0])
+        """
+        before = getattr(self, "_touched", None)
+        self._touched = TouchedCells.of(self.touched_cells(), (self.x_0, self.y_0), self.cell_size)
+        try:
+            yield self
+        finally:
+            self._touched = before
 
     def rut_depth(self, x, y):
         """Rut depth z_s = H - t at (x, y), the C^1 reading of the cells (:mod:`terra.cell_reading`), 0 well outside
@@ -443,6 +506,9 @@ class DeformableTerrain:
         """:meth:`record_pass` of k wheels (``points``, ``normals`` (k, 3), ``headings``, ``lengths_behind`` (k,), k
         ``virgins``, ``shears`` (k, 2) or None) in one pass (:func:`terra.rut_footprint.rut_footprints`), or wheel by
         wheel where two share a cell (rut or berm): the terrain of k record_pass calls in order, bit for bit."""
+        if getattr(self, "_touched", None) is not None:
+            raise RuntimeError("record_passes inside DeformableTerrain.frozen_cells(): the cells are frozen there; "
+                               "record the ruts after the context")
         P, N = np.asarray(points, dtype=float).reshape(-1, 3), np.asarray(normals, dtype=float).reshape(-1, 3)
         headings, lengths = np.asarray(headings, dtype=float), np.asarray(lengths_behind, dtype=float).reshape(-1)
         if {len(N), len(headings), len(lengths), len(virgins)} != {len(P)}:
