@@ -269,7 +269,7 @@ class TouchedCells:
         # the box's corners in cells, (axis, low/high, N), as cell_stencil computes a position (rounding is
         # monotone: the position of every point in the box lies between those of its corners)
         f = np.empty((2, 2, math.prod(shape)))
-        x, y = np.reshape(x, -1), np.reshape(y, -1)
+        x, y, half_x, half_y = (np.reshape(a, -1) if np.ndim(a) else a for a in (x, y, half_x, half_y))
         np.subtract(x, half_x, out=f[0, 0])
         np.add(x, half_x, out=f[0, 1])
         np.subtract(y, half_y, out=f[1, 0])

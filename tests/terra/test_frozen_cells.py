@@ -140,3 +140,17 @@ def test_a_reading_at_a_point_does_not_depend_on_the_points_read_with_it(seed, k
     for i in range(k):
         alone = readings(g, x[i:i + 1], y[i:i + 1], None, None)
         assert all(np.array_equal(a[i:i + 1], b) for a, b in zip(together, alone))
+
+
+@pytest.mark.parametrize("shape", [(), (3,), (2, 3)])
+def test_any_shape_of_query_reads_inside_the_context_as_outside(shape):
+    # scalars, rows and grids of points, across a lateral axis of the same leading shape
+    g, rng = patches(11, 6), np.random.default_rng(5)
+    x, y = rng.uniform(-0.45, 0.45, shape), rng.uniform(-0.35, 0.35, shape)
+    psi = rng.uniform(-math.pi, math.pi, shape)
+    lateral = np.stack([-np.sin(psi), np.cos(psi)], axis=-1)
+    for width in (None, 0.16):
+        outside = readings(g, x, y, lateral, width)
+        with g.frozen_cells():
+            inside = readings(g, x, y, lateral, width)
+        assert all(np.shape(a) == np.shape(b) == shape and np.array_equal(a, b) for a, b in zip(inside, outside))
