@@ -313,8 +313,8 @@ class DeformableTerrain:
         if x.shape != y.shape:
             x, y = np.broadcast_arrays(x, y)
         # the box of the reading's points: (x, y) +- (b / 2) |e| (the midpoints s_l lie inside it)
-        half = (0.0, 0.0) if e is None else np.abs(e * (0.5 * width)).transpose((e.ndim - 1,) + tuple(range(x.ndim)))
-        clean = touched.untouched(x, y, half[0], half[1])
+        half = np.zeros(x.shape + (2,)) if e is None else np.abs(e) * (0.5 * width)
+        clean = touched.untouched(x, y, half[..., 0], half[..., 1])
         out = np.empty((len(virgin),) + x.shape)
         out[...] = virgin.reshape((-1,) + (1,) * x.ndim)
         if not clean.all():
