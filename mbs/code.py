@@ -15,14 +15,15 @@ B        ``joint_map`` d q_joint / d u, shape (n_joints, n)        1
 """
 from __future__ import annotations
 
+import ast
 import json
 import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
-__all__ = ["GeneratedSource", "Block", "FunctionLayout", "GeneratedCode", "compile_source", "CODE_VERSION",
-           "NUMPY_NAMESPACE"]
+__all__ = ["GeneratedSource", "Block", "FunctionLayout", "GeneratedCode", "compile_source", "unread_entries",
+           "CODE_VERSION", "NUMPY_NAMESPACE"]
 
 #: bump when the generated layout changes, so stale cache entries are not loaded
 CODE_VERSION = "mbs-codegen-2"
@@ -187,3 +188,44 @@ def compile_source(generated: GeneratedSource, namespace=None):
     namespace = dict(_NAMESPACE if namespace is None else namespace)
     exec(compile(generated.source, f"<mbs-generated {generated.name}>", "exec"), namespace)
     return namespace[generated.name]
+
+
+def unread_entries(generated: GeneratedSource, group: str) -> tuple[str, ...]:
+    r"""The entries of the argument ``group`` that the body of a generated function never reads, in order.
+
+    The generated functions unpack each argument into its named entries (``q_a, q_b, = q``) and compute with the
+    names; an entry that no expression loads does not enter the function's outputs (the symbolic simplification
+    removed it: a wheel's spin angle from the equations of an axisymmetric wheel). Read from the source's syntax
+    tree, not by evaluating it. Conservative: an argument used in any other way than that one unpacking (an index,
+    a call) counts as read in full, and so does a function that does not parse.
+
+    Examples
+    --------
+    >>> src = GeneratedSource("f", "def f(q, u):\n    a, b, = q\n    c, = u\n    return (a * c,)",
+    ...                       (("q", ("a", "b")), ("u", ("c",))), 1, None, None)
+    >>> unread_entries(src, "q"), unread_entries(src, "u")
+    (('b',), ())
+    >>> unread_entries(GeneratedSource("g", "def g(q): return (q[1],)", (("q", ("a", "b")),), 1, None, None), "q")
+    ()
+    """
+    names = dict(generated.arg_groups)[group]
+    try:
+        tree = ast.parse(generated.source)
+    except SyntaxError:
+        return ()
+    unpack = tuple(ast.Name(id=n, ctx=ast.Store()) for n in names)
+    allowed = set()  # the one unpacking `entries, = group` of the argument
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.value, ast.Name)
+                and node.value.id == group and isinstance(node.targets[0], ast.Tuple)
+                and [getattr(e, "id", None) for e in node.targets[0].elts] == [u.id for u in unpack]):
+            allowed.add(id(node.value))
+    loaded = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Load):
+            if node.id == group and id(node) not in allowed:
+                return ()  # the argument itself is read some other way: every entry counts as read
+            loaded.add(node.id)
+    if not allowed:
+        return ()
+    return tuple(n for n in names if n not in loaded)

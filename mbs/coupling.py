@@ -20,6 +20,11 @@ that). An object without ``many`` is evaluated state by state. mbs hands ``many`
 has the states' numbers stacked (the Jacobian's columns, the output samples): a sequence of states like any
 other, whose arrays (m, ...) a ``many`` may read instead of stacking the states again.
 
+A loads object may also say that it reads the configuration only through the points' kinematics (and t, u, z),
+never ``state.q``: ``reads_coordinates = False`` (absent: True, it may read q). mbs then knows that the right-hand
+side does not read the system's cyclic coordinates (:attr:`mbs.system.System.cyclic_coordinates`, e.g. a wheel's
+spin angle) and leaves their finite-difference Jacobian columns out: they are zero (:mod:`mbs.jacobian`).
+
 Examples
 --------
 A plain function is a :class:`LoadsFunction`; a class with ``many`` is also a :class:`BatchedLoads`:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import inspect
 
-import numpy as np  # noqa: F401  (used by the doctest)
+import numpy as np
 
 try:  # private in scipy: tested with 1.11-1.17, the range pinned in pyproject.toml; see finite_differences()
     from scipy.integrate._ivp.common import num_jac as _scipy_num_jac
@@ -25,6 +25,9 @@ except ImportError:  # pragma: no cover (a scipy without it: the solvers use the
     _scipy_num_jac = None
 
 __all__ = ["JacobianCache", "finite_differences"]
+
+#: the step factor scipy's num_jac starts every column from (EPS^0.5)
+FIRST_FACTOR = float(np.finfo(float).eps) ** 0.5
 
 #: the leading parameters of scipy's num_jac, in the order this module passes them (scipy 1.0-1.17)
 NUM_JAC_PARAMETERS = ("fun", "t", "y", "f", "threshold", "factor")
@@ -107,6 +110,10 @@ class JacobianCache:
             return None
 
         start = [True]
+        # the states the right-hand side does not read (mbs.simulate._Problem.unread_states): zero columns, not
+        # evaluated
+        unread = np.asarray(getattr(problem, "unread_states", ()), dtype=np.intp)
+        read = np.setdiff1d(np.arange(n), unread)
 
         def jac(t, y):
             if start[0]:
@@ -115,8 +122,32 @@ class JacobianCache:
                     self.reused += 1
                     return self.J
             f = problem(t, y)
-            self.J, self.factor = num_jac(problem.columns, t, y, f, atol, self.factor)
+            fun = _columns_reading(problem, y, f, read) if unread.size else problem.columns
+            J, factor = num_jac(fun, t, y, f, atol, self.factor)
+            if unread.size:
+                # d(dy/dt)/dy_j = 0 exactly; the step factors there stay at their start value (nothing to adapt)
+                J[:, unread] = 0.0
+                factor[unread] = FIRST_FACTOR
+            self.J, self.factor = J, factor
             self.computed += 1
             return self.J
 
         return jac
+
+
+def _columns_reading(problem, y, f, read):
+    """``problem.columns`` for the finite-difference columns about ``y`` (where dy/dt = ``f``), skipping every
+    column that moves only states the right-hand side does not read (``read``: the indices of those it reads):
+    there it returns ``f`` itself, the number an evaluation would give, without evaluating."""
+    y_read = y[read, None]
+
+    def columns(t, Y):
+        moves = np.flatnonzero((Y[read] != y_read).any(axis=0))
+        if moves.size == Y.shape[1]:
+            return problem.columns(t, Y)
+        out = np.repeat(f[:, None], Y.shape[1], axis=1)
+        if moves.size:
+            out[:, moves] = problem.columns(t, Y[:, moves])
+        return out
+
+    return columns

@@ -196,6 +196,12 @@ class _Problem:
                       and system.n_q == system.n_u)
         # a Jacobian's columns all at once with numpy (mbs.batch), with batched loads; None: column by column
         self._batch = ColumnBatch.of(system) if self.many is not None and not self._lean else None
+        # the states dy/dt does not read: the cyclic coordinates (System.cyclic_coordinates), where the loads read
+        # the configuration only through the points (mbs.coupling: loads.reads_coordinates False) or there are none
+        reads_q = loads is not None and getattr(loads, "reads_coordinates", True)
+        base = 7 if system.floating else 0
+        self.unread_states = np.array([] if reads_q else [base + system.code.q_names.index(name)
+                                                           for name in system.cyclic_coordinates], dtype=np.intp)
 
     def motion(self, t):
         if not self.prescribed:

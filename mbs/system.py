@@ -39,7 +39,7 @@ import numpy as np
 from scipy.linalg import lapack
 
 from . import kane
-from .code import GeneratedCode, compile_source
+from .code import GeneratedCode, compile_source, unread_entries
 from .model import Model
 from .quaternion import quaternion_rate, rotation_matrix
 
@@ -210,10 +210,35 @@ class System:
         rows = nonzero[: 6 * nb * ne].reshape(6 * nb, ne)[3 * nb:].any(axis=1).reshape(nb, 3)
         self._gyroscopic = bool(np.any(rows.sum(axis=1) > 1))
         self._point_body = np.asarray(code.point_body, dtype=np.intp)
+        # joint coordinates that neither the equations of motion nor the points' kinematics read (see
+        # cyclic_coordinates)
+        unread = set(unread_entries(code.functions["eom"].source, "q"))
+        unread &= set(unread_entries(code.functions["points"].source, "q"))
+        self._cyclic = tuple(n for n in code.q_names if n in unread)
 
     def __repr__(self):
         return (f"System({self.model.name!r}: {self.n_u} DOF, {self.n_bodies} bodies, {self.n_points} points, "
                 f"{self.n_p} prescribed, floating={self.floating})")
+
+    @property
+    def cyclic_coordinates(self) -> tuple[str, ...]:
+        """The joint coordinates (names in ``q_names``) that the equations of motion and the points' kinematics do
+        not read: M(q), f(q, u) and the points' positions, rotations, velocities and Jacobians are the same
+        whatever their values, and dq/dt = u does not read them either.
+
+        These are cyclic (ignorable) coordinates in Lagrange's sense that do not reach the points where loads act:
+        the spin angle of an axisymmetric wheel. Read from the generated code (:func:`mbs.code.unread_entries`):
+        the symbolic simplification has removed them from every expression. A right-hand side whose loads read
+        the configuration only through the points (``loads.reads_coordinates`` False, :mod:`mbs.coupling`) does
+        not depend on them, and its finite-difference Jacobian has zero columns there (:mod:`mbs.jacobian`).
+
+        Examples
+        --------
+        >>> import mbs.examples as ex
+        >>> ex.pendulum_system().cyclic_coordinates   # the hinge angle sets where the bob hangs
+        ()
+        """
+        return self._cyclic
 
     def function_docs(self) -> dict[str, str]:
         """Docstrings of the generated functions (argument order), by function name."""

@@ -200,6 +200,10 @@ class RoverCoupling:
     (True, True)
     """
 
+    #: the loads read the configuration only through the wheel points' kinematics, never ``state.q``
+    #: (mbs.coupling): the wheels' spin angles, which no generated function reads, do not enter them
+    reads_coordinates = False
+
     def __init__(self, rover, ground=None, drive=None, command=None, ramp=None, max_wall_time=None,
                  distinct_wheels=True):
         self.rover, self.ground, self.drive, self.command, self.ramp = rover, ground, drive, command, ramp

@@ -162,3 +162,23 @@ def test_many_reads_a_state_batch_as_it_reads_the_states_one_by_one(mer):
     shifted = StateBatch(batch.states, batch.points, batch.u, batch.z + 1.0)   # arrays unlike the states
     rates = [L.extra_rate for L in coupling.many(shifted)]
     assert not np.allclose(rates, [L.extra_rate for L in coupling.many(batch)])
+
+
+def test_the_coupling_reads_the_configuration_only_through_the_wheel_points(mer):
+    """RoverCoupling.reads_coordinates is False (mbs leaves the spin angles' Jacobian columns out): its loads, single
+    and batched, are the same to the bit whatever state.q holds, the points' kinematics being the same. A coupling
+    that read q (a grouser phase from the spin angle, say) would fail here."""
+    from dataclasses import replace as with_q
+
+    ground = SixWheelGround(soft_soil(SAND, 3.71, mer.wheel), Terrain(FlatSurface(0.0), SAND))
+    coupling = RoverCoupling(mer, ground, mer.drive, DriveCommand("speed", (0.3,) * 6))
+    assert coupling.reads_coordinates is False
+    fun = rhs_function(mer.system, loads=coupling, prescribed=mer.prescribed(), extra_names=coupling.layout.names)
+    q0, u0 = mer.pressed_in_state(np.full(6, 0.02))
+    state = fun._kinematics(0.7, np.concatenate([q0, u0 + 0.05, coupling.initial_state()]), mer.system._ws_rhs)[0]
+    blind = with_q(state, q=np.full_like(state.q, np.nan))
+    for a, b in [(coupling(0.7, state), coupling(0.7, blind))] + list(zip(coupling.many([state], outputs=True),
+                                                                         coupling.many([blind], outputs=True))):
+        assert np.array_equal(a.point_force, b.point_force) and np.array_equal(a.point_torque, b.point_torque)
+        assert a.joint_torque == b.joint_torque and np.array_equal(a.extra_rate, b.extra_rate)
+        assert a.outputs == b.outputs
