@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .quaternion import rotation_matrix, to_euler
+from .quaternion import euler_angles, rotation_matrix
 from .stepping import _RhsFailure
 
 __all__ = ["outputs"]
@@ -73,7 +73,9 @@ def _sample_states(problem, t, y, motions):
     every sample (a held steering), from one evaluation of the generated code (an :class:`mbs.coupling.StateBatch`);
     else sample by sample."""
     first = motions[0]
-    if problem._batch is not None and all(np.array_equal(a, b) for mo in motions for a, b in zip(mo, first)):
+    # the same prescribed (q_p, u_p, a_p) at every sample, compared as one array (NaN compares unequal)
+    held = not problem.s.n_p or bool((np.array(motions) == np.array(first)).all())
+    if problem._batch is not None and held:
         return problem._batch.kinematics(float(t[0]), y, first).state_batch(t.tolist(), *first[:2])
     return [problem._kinematics(t[k], y[:, k], problem.s._ws_rhs)[0] for k in range(t.size)]
 
@@ -106,12 +108,10 @@ def _mechanical_outputs(problem, t, y, motions) -> list:
     sample."""
     s, cols = problem.s, []
     if s.floating:
-        angles = []
-        for k in range(t.size):
-            R = rotation_matrix(y[3:7, k])
-            # tilt: angle between the base z axis and the world vertical
-            angles.append(list(to_euler(R)) + [float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))])
-        cols.append(np.array(angles).reshape(t.size, 4))
+        R = np.array([rotation_matrix(y[3:7, k]) for k in range(t.size)]).reshape(t.size, 3, 3)
+        # tilt: angle between the base z axis and the world vertical
+        tilt = np.arccos(np.clip(R[:, 2, 2], -1.0, 1.0))
+        cols.append(np.column_stack((euler_angles(R), tilt)))
     if problem._batch is not None:
         QP, UP = (np.array([mo[i] for mo in motions]).reshape(t.size, s.n_p).T for i in (0, 1))
         T, V, p = problem._batch.energies_and_points(y, QP, UP)

@@ -23,7 +23,8 @@ import math
 
 import numpy as np
 
-__all__ = ["rotation_matrix", "rotation_matrices", "quaternion_rate", "quaternion_rates", "from_euler", "to_euler"]
+__all__ = ["rotation_matrix", "rotation_matrices", "quaternion_rate", "quaternion_rates", "from_euler", "to_euler",
+           "euler_angles"]
 
 
 def rotation_matrix(e) -> np.ndarray:
@@ -143,3 +144,18 @@ def to_euler(R: np.ndarray) -> tuple[float, float, float]:
     """
     pitch = math.asin(max(-1.0, min(1.0, -R[2, 0])))
     return math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])
+
+
+def euler_angles(R: np.ndarray) -> np.ndarray:
+    """:func:`to_euler` of m rotation matrices at once: ``R`` (m, 3, 3) -> (m, 3) roll, pitch, yaw (radians; the
+    output samples of a run, :mod:`mbs.outputs`).
+
+    Examples
+    --------
+    >>> R = np.array([rotation_matrix(from_euler(0.1, -0.2, 0.3)), np.eye(3)])
+    >>> bool(np.allclose(euler_angles(R), [to_euler(R[0]), (0.0, 0.0, 0.0)], rtol=0.0, atol=1e-15))
+    True
+    """
+    # z-y-x sequence: pitch = asin(-R_20), roll = atan2(R_21, R_22), yaw = atan2(R_10, R_00)
+    pitch = np.arcsin(np.clip(-R[:, 2, 0], -1.0, 1.0))
+    return np.column_stack((np.arctan2(R[:, 2, 1], R[:, 2, 2]), pitch, np.arctan2(R[:, 1, 0], R[:, 0, 0])))
