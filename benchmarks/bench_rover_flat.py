@@ -88,7 +88,7 @@ def timed_run(duration: float, rheology: bool, progress=None, reference=False, m
     scenario = code.scenario_for(cfg, model)
     options = scenario.integration
     if reference:
-        options = replace(options, carry_jacobian=False, carry_step=False, batched_loads=False)
+        options = replace(options, carry_jacobian=False, carry_step=False, batched_loads=False, newton_tol=None)
     if max_step is not None:
         options = replace(options, max_step=max_step)
     prepared = code.prepare(replace(scenario, integration=options), model)

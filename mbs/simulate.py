@@ -378,7 +378,8 @@ def _check_inputs(system, t_span, q0, u0, z0, extra_names, method, rtol, atol):
 
 def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(), prescribed=None,
              events=(), method="DOP853", rtol=1e-8, atol=1e-10, max_step=np.inf, t_eval=None,
-             first_step=None, outputs=True, max_steps=200_000, jacobian_cache=None) -> SimulationResult:
+             first_step=None, outputs=True, max_steps=200_000, jacobian_cache=None,
+             newton_tol=None) -> SimulationResult:
     """Integrate the equations of motion over ``t_span``.
 
     Parameters
@@ -417,6 +418,11 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     jacobian_cache : JacobianCache, optional
         BDF and Radau start from the Jacobian cached there (a run integrated in pieces) and store theirs there;
         ignored by the other methods.
+    newton_tol : float, optional
+        BDF only (ignored by the other methods): the tolerance of its Newton iteration's convergence test, in
+        units of the error test's tolerance atol + rtol |y|, 0 < newton_tol < 1; None (default) keeps scipy's,
+        min(0.03, rtol^0.5). CVODE's coefficient for the same test is 0.1 (its ``nlscoef``); the rover scenarios
+        use it (:class:`rovers.scenario.Integration`).
 
     Returns
     -------
@@ -431,8 +437,13 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     """
     extra_names = tuple(extra_names)
     t0, t1, y0 = _check_inputs(system, t_span, q0, u0, z0, extra_names, method, rtol, atol)
+    if newton_tol is not None and not (isinstance(newton_tol, (int, float)) and 0.0 < newton_tol < 1.0):
+        raise ValueError(f"newton_tol must be a number in (0, 1) (the Newton test's tolerance, in units of the "
+                         f"error test's) or None, got {newton_tol!r}")
     problem = _Problem(system, loads, prescribed, len(extra_names))
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
+    if newton_tol is not None and method == "BDF":
+        options["newton_tol"] = newton_tol
     if first_step is not None:
         options["first_step"] = first_step
     jac = jacobian_cache.function(problem, y0.size, atol) if jacobian_cache is not None else None

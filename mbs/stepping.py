@@ -35,6 +35,12 @@ class _BDF(integrate.BDF):
     A right-hand side that is not finite raises ValueError, as lu_solve's check does; the LU factors are checked
     where scipy makes them (``lu_factor``).
 
+    ``newton_tol``: the tolerance of the Newton iteration's convergence test, on the weighted norm of the
+    remaining correction (scipy's ``newton_tol``, which the step reads); None keeps scipy's own,
+    max(10 eps / rtol, min(0.03, rtol^0.5)). The iteration stops when rate / (1 - rate) ||dy|| < newton_tol, the
+    norm in units of the tolerance atol + rtol |y| that the step's error test holds to 1. A scipy without that
+    attribute keeps its own test.
+
     Examples
     --------
     >>> import mbs.examples as ex
@@ -46,8 +52,10 @@ class _BDF(integrate.BDF):
     True
     """
 
-    def __init__(self, *args, **kwargs):
+    def __init__(self, *args, newton_tol=None, **kwargs):
         super().__init__(*args, **kwargs)
+        if newton_tol is not None and hasattr(self, "newton_tol"):
+            self.newton_tol = float(newton_tol)
         if not isinstance(self.J, np.ndarray) or self.J.dtype != np.float64:
             return  # a sparse or complex problem: scipy's own solves
         self.solve_lu = self._solve_dense

@@ -201,6 +201,12 @@ class Integration:
     error-tests the positions only): 0.01 s gives MER flat 20 s 30 % fewer right-hand sides, and 2-5 times the
     error against an rtol 1e-6 run (chassis travel 0.14 mm instead of 0.055 mm, slip 2.3e-4 instead of 1.4e-5,
     wheel loads 3.6 % instead of 1.2 %; benchmarks/bench_rover_tolerances.py, docs/rovers.md).
+    ``newton_tol``: the tolerance of BDF's Newton convergence test (:func:`mbs.simulate.simulate`), 0.1 instead of
+    scipy's 0.03 at rtol 1e-3 (None: scipy's). 0.1 is the default coefficient of CVODE's test (``nlscoef``; CVODE
+    scales it by its error constant, so it is the same number, not the same test). MER flat 20 s takes 568
+    solver evaluations instead of 631 and 20 Jacobians instead of 27; the travel is the same to 2e-5 of it. It is
+    no gain everywhere: over 15 other 10 s runs (MER, RCL-E, Scarecrow; flat on three soils, the obstacle, the
+    driveaway) 7.5 % fewer right-hand sides in all, but more in 4 of them, at most 12 % (docs/rovers.md).
 
     Examples
     --------
@@ -221,10 +227,14 @@ class Integration:
     batched_loads: bool = True
     min_mean_step: float = 5e-5
     rate_time: float = 1.0
+    newton_tol: float | None = 0.1
 
     def __post_init__(self):
         if not (math.isfinite(self.rate_time) and self.rate_time > 0):
             raise ValueError(f"Integration.rate_time must be a finite time > 0 s, got {self.rate_time!r}")
+        if self.newton_tol is not None and not 0.0 < self.newton_tol < 1.0:
+            raise ValueError(f"Integration.newton_tol must be in (0, 1) (the Newton test's tolerance, in units of the "
+                             f"error test's) or None, got {self.newton_tol!r}")
 
     def state_atol(self, atol: float, n_q: int, n_u: int, n_z: int) -> np.ndarray:
         """The absolute tolerance of each state of y = [q, u, z]: ``atol`` for q and z, ``atol / rate_time`` for u.

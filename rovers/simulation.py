@@ -311,7 +311,8 @@ def run(prepared: PreparedRun, progress=None) -> RunOutput:
             with contextlib.nullcontext() if prepared.ground is None else prepared.ground.frozen():
                 res = simulate(system, (t, t1), q, u, loads=loads, z0=z, extra_names=names, prescribed=prescribed,
                                events=events, method=method, rtol=rtol, atol=state_atol, max_step=options.max_step,
-                               t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps, first_step=first_step)
+                               t_eval=t_eval, jacobian_cache=jacobian, max_steps=max_steps, first_step=first_step,
+                               newton_tol=options.newton_tol)
             settled = None if res.step_size is None or res.status < 0 else (method, res.step_size)
             nfev += res.nfev
             n_rhs += res.n_rhs

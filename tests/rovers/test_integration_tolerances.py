@@ -47,3 +47,33 @@ def test_the_run_hands_each_integrator_the_per_state_tolerance(monkeypatch):
         assert atol.shape == (n_q + n_u + n_z,)
         assert np.all(atol[:n_q] == base) and np.all(atol[n_q + n_u:] == base)
         assert np.allclose(atol[n_q:n_q + n_u], base / 0.05, rtol=1e-15)
+
+
+@pytest.mark.parametrize("bad", [0.0, 1.0, -0.1, float("nan")])
+def test_a_bad_newton_tolerance_is_refused(bad):
+    with pytest.raises(ValueError, match=r"newton_tol must be in \(0, 1\)"):
+        Integration(newton_tol=bad)
+
+
+def test_the_run_hands_bdf_the_newton_tolerance(monkeypatch):
+    """Every chunk's solver gets Integration.newton_tol (0.1 by default; None: scipy's own), and it changes the run."""
+    cfg = ScenarioConfig(rover="mer", scenario="flat", soil="dry_sand", gravity=3.71, duration=2.0, rheology=True)
+    model = load_rover("mer", (0.0, 0.0, -3.71))
+    assert Integration().newton_tol == 0.1 and Integration(newton_tol=None).newton_tol is None
+    seen, real = [], rovers.simulation.simulate
+
+    def spy(*args, newton_tol, **kwargs):
+        seen.append(newton_tol)
+        return real(*args, newton_tol=newton_tol, **kwargs)
+
+    monkeypatch.setattr(rovers.simulation, "simulate", spy)
+    runs = {}
+    for tol in (0.1, None):
+        spec = scenario_for(cfg, model)
+        spec = replace(spec, integration=replace(spec.integration, newton_tol=tol))
+        runs[tol] = rovers.simulation.run(rovers.simulation.prepare(spec, model))
+        assert set(seen) == {tol}
+        seen.clear()
+    assert runs[0.1].nfev != runs[None].nfev
+    # the same motion to the solver's tolerance (rtol 1e-3): chassis travel within 1e-4 m
+    assert abs(runs[0.1].y[0, -1] - runs[None].y[0, -1]) < 1e-4
