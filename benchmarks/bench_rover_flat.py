@@ -12,7 +12,7 @@ the same process:
   (the same numbers: the distance is printed for each);
 * the same scenario with the steady-state soil (no soil states);
 * the rheological run on the reference path (no Jacobian carried between chunks, contacts evaluated state by
-  state: the solver path before the speed-ups, same results to the solver's tolerance);
+  state, scipy's own Newton test: the solver path before the speed-ups, same results to the solver's tolerance);
 * as a comparison, the rheological run with the BDF step limit of ``PREVIOUS_MAX_STEP`` (0.1 s, the scenario's
   before it became 0.25 s in issue 13: the same distance, slip and sinkage to 3-4 digits; 0.02 s before that).
 
@@ -78,7 +78,8 @@ PRESENT = Scenarios.of()
 def timed_run(duration: float, rheology: bool, progress=None, reference=False, max_step=None, rover="mer",
               every_wheel=False, code: Scenarios = PRESENT):
     """One run; ``reference``: without the carried Jacobian and the batched loads (Integration.carry_jacobian,
-    Integration.batched_loads False), the path before these speed-ups; ``max_step`` [s] replaces the scenario's;
+    Integration.batched_loads False) and with scipy's Newton test (Integration.newton_tol None), the path before
+    these speed-ups; ``max_step`` [s] replaces the scenario's;
     ``every_wheel``: the batched loads evaluate every wheel of every state (RoverCoupling.distinct_wheels False);
     ``code``: the version of the rovers package that runs it. Returns (RunOutput, RoverResult, wall time [s], CPU
     time [s])."""
