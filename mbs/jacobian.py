@@ -2,7 +2,10 @@
 
 A run integrated in chunks starts a new BDF or Radau solver in each chunk, and each start would compute a fresh
 Jacobian by finite differences (n + 1 right-hand sides, or one batched call of the columns). :class:`JacobianCache`
-hands the last one on. The differences are scipy's own (``num_jac``, the routine its solvers use).
+hands the last one on. The differences are scipy's own (``num_jac``, the routine its solvers use), except that
+the columns of the states the right-hand side does not read (``_Problem.unread_states``: the cyclic coordinates
+of :attr:`mbs.system.System.cyclic_coordinates` when the loads read the configuration only through the points)
+are zero and are not evaluated.
 
 Symbol table
 ------------

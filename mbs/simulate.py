@@ -421,8 +421,9 @@ def simulate(system: System, t_span, q0, u0, *, loads=None, z0=(), extra_names=(
     newton_tol : float, optional
         BDF only (ignored by the other methods): the tolerance of its Newton iteration's convergence test, in
         units of the error test's tolerance atol + rtol |y|, 0 < newton_tol < 1; None (default) keeps scipy's,
-        min(0.03, rtol^0.5). CVODE's coefficient for the same test is 0.1 (its ``nlscoef``); the rover scenarios
-        use it (:class:`rovers.scenario.Integration`).
+        min(0.03, rtol^0.5). 0.1 is the default coefficient of CVODE's Newton test (``nlscoef``, which CVODE
+        scales by its error constant: the same number, not the same test); the rover scenarios take 0.1
+        (:class:`rovers.scenario.Integration`).
 
     Returns
     -------
