@@ -19,6 +19,7 @@ import ast
 import json
 import math
 from dataclasses import asdict, dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -190,6 +191,7 @@ def compile_source(generated: GeneratedSource, namespace=None):
     return namespace[generated.name]
 
 
+@lru_cache(maxsize=64)  # a System made again with another gravity (System.with_gravity) reads the same sources
 def unread_entries(generated: GeneratedSource, group: str) -> tuple[str, ...]:
     r"""The entries of the argument ``group`` that the body of a generated function never reads, in order.
 
