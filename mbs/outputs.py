@@ -74,7 +74,7 @@ def _sample_states(problem, t, y, motions):
     else sample by sample."""
     first = motions[0]
     # the same prescribed (q_p, u_p, a_p) at every sample, compared as one array (NaN compares unequal)
-    held = not problem.s.n_p or bool((np.array(motions) == np.array(first)).all())
+    held = bool((np.array(motions) == np.array(first)).all())
     if problem._batch is not None and held:
         return problem._batch.kinematics(float(t[0]), y, first).state_batch(t.tolist(), *first[:2])
     return [problem._kinematics(t[k], y[:, k], problem.s._ws_rhs)[0] for k in range(t.size)]
